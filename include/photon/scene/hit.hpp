@@ -1,0 +1,35 @@
+#pragma once
+/// \file
+/// What an intersection reports. Geometry never throws: `intersect` returns
+/// `std::optional<surface_hit<T>>`, empty on a miss.
+#include <photon/math/ray.hpp>
+
+#include <concepts>
+#include <cstdint>
+#include <optional>
+
+namespace photon {
+
+/// A hit on one shape: ray parameter, point, and unit geometric normal (outward for closed
+/// shapes, the plane's own normal for planes: it does not flip toward the ray).
+template <std::floating_point T>
+struct surface_hit {
+    T t;
+    vec3<T> point;
+    vec3<T> normal;
+};
+
+/// A hit in a scene: the shape's hit plus which surface (object) of the scene it is on.
+template <std::floating_point T>
+struct scene_hit : surface_hit<T> {
+    std::uint32_t surface; ///< index into `scene::surfaces()`
+};
+
+/// A shape: `s.intersect(ray, t_min, t_max)` returns the nearest hit with t_min < t < t_max.
+template <class S>
+concept shape = requires(const S& s, const basic_ray<typename S::scalar>& r, typename S::scalar t) {
+    typename S::scalar;
+    { s.intersect(r, t, t) } -> std::same_as<std::optional<surface_hit<typename S::scalar>>>;
+};
+
+} // namespace photon
