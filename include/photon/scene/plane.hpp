@@ -9,17 +9,20 @@
 
 namespace photon {
 
-/// A plane of scalar type T.
+/// A plane of scalar type T, stored as `dot(normal, x) = distance` with a unit normal. Keeping the
+/// offset instead of a point makes the rounding of a hit test scale with the hit's own coordinates,
+/// not with those of the point the scene file happened to give.
 template <std::floating_point T>
 struct basic_plane {
     using scalar = T;
 
     vec3<T> normal{T(0), T(1), T(0)}; ///< unit
-    vec3<T> point{T(0)};
+    T distance = T(0);                ///< dot(normal, x) for every x on the plane
 
-    /// A plane through `point` with normal direction `normal` (any non-zero length).
+    /// The plane through `point` with normal direction `normal` (any non-zero length).
     [[nodiscard]] static basic_plane through(const vec3<T>& point, const vec3<T>& normal) noexcept {
-        return basic_plane{glm::normalize(normal), point};
+        const vec3<T> n = glm::normalize(normal);
+        return basic_plane{n, glm::dot(n, point)};
     }
 
     /// The hit with t_min < t < t_max, if any.
@@ -27,10 +30,10 @@ struct basic_plane {
                                                           T t_max) const noexcept {
         const T denominator = glm::dot(normal, ray.direction());
         if (denominator == T(0)) return std::nullopt; // parallel: no single hit
-        const T t = glm::dot(normal, point - ray.origin()) / denominator;
+        const T t = (distance - glm::dot(normal, ray.origin())) / denominator;
         if (!(t > t_min) || !(t < t_max)) return std::nullopt;
         vec3<T> p = ray.at(t);
-        p -= glm::dot(normal, p - point) * normal; // back onto the plane: removes the rounding of o + t d
+        p -= (glm::dot(normal, p) - distance) * normal; // back onto the plane: undoes o + t d's rounding
         return surface_hit<T>{t, p, normal};
     }
 };

@@ -1,0 +1,80 @@
+#pragma once
+/// \file
+/// `glibc_rand`: the C library's `rand()` of GNU libc (its default TYPE_3 additive feedback
+/// generator, x[i] = x[i-3] + x[i-31] mod 2^32, output x[i] >> 1), written out so that spec runs
+/// give the same numbers on every platform as `srand(seed); rand()` gives on glibc.
+/// `spec_rand` is the spec's RNG policy over it: `uniform() = rand() / RAND_MAX`, both ends
+/// reachable, as the assignment's `genrand` divides.
+#include <photon/random/concepts.hpp>
+
+#include <array>
+#include <cstdint>
+
+namespace photon {
+
+/// glibc's `rand()` sequence after `srand(seed)` (the seed is taken mod 2^32 as `srand` does;
+/// seed 0 behaves as 1, as in glibc).
+class glibc_rand {
+public:
+    static constexpr std::int32_t max = 2147483647; ///< RAND_MAX
+
+    explicit constexpr glibc_rand(std::uint32_t seed = 1) noexcept { this->seed(seed); }
+
+    /// Restarts the sequence, like `srand(seed)`.
+    constexpr void seed(std::uint32_t seed) noexcept {
+        std::int32_t word = static_cast<std::int32_t>(seed == 0 ? 1u : seed);
+        std::array<std::int32_t, 34> r{};
+        r[0] = word;
+        for (int i = 1; i < 31; ++i) {
+            // 16807 * r mod (2^31 - 1), by Schrage's method exactly as glibc's srandom_r computes it.
+            const std::int32_t hi = word / 127773;
+            const std::int32_t lo = word % 127773;
+            word = 16807 * lo - 2836 * hi;
+            if (word < 0) word += 2147483647;
+            r[i] = word;
+        }
+        for (int i = 31; i < 34; ++i) r[i] = r[i - 31];
+        for (int i = 0; i < 34; ++i) state_[i] = static_cast<std::uint32_t>(r[i]);
+        next_ = 0;
+        // glibc discards the first 310 outputs (i = 34 .. 343).
+        for (int i = 0; i < 310; ++i) step();
+    }
+
+    /// The next `rand()` value, in [0, RAND_MAX].
+    constexpr std::int32_t operator()() noexcept { return static_cast<std::int32_t>(step() >> 1); }
+
+private:
+    // A ring of the last 34 words: x[i] = x[i-31] + x[i-3]; with the ring index k = i mod 34,
+    // x[i-31] sits at k+3 and x[i-3] at k+31 (mod 34).
+    constexpr std::uint32_t step() noexcept {
+        const std::uint32_t value = state_[(next_ + 3) % 34] + state_[(next_ + 31) % 34];
+        state_[next_] = value;
+        next_ = (next_ + 1) % 34;
+        return value;
+    }
+
+    std::array<std::uint32_t, 34> state_{};
+    unsigned next_ = 0;
+};
+
+/// The spec RNG policy: `uniform() = rand() / RAND_MAX` over glibc's sequence.
+class spec_rand {
+public:
+    explicit constexpr spec_rand(std::uint64_t seed = 1) noexcept
+        : rand_(static_cast<std::uint32_t>(seed)) {}
+
+    /// A double in [0, 1], both ends included.
+    constexpr double uniform() noexcept {
+        return static_cast<double>(rand_()) / static_cast<double>(glibc_rand::max);
+    }
+
+    /// The underlying `rand()`.
+    constexpr std::int32_t rand() noexcept { return rand_(); }
+
+private:
+    glibc_rand rand_;
+};
+
+static_assert(uniform_random_source<spec_rand>);
+
+} // namespace photon

@@ -1,0 +1,281 @@
+#pragma once
+/// \file
+/// `photon_tracer<Scene, Bundle>`: the assignment's photon pass. `shoot()` emits caustic and
+/// global photons from every light until the requested number of each kind has stuck;
+/// `caustic()` and `global()` trace one photon, as spec-notes specifies:
+/// - caustic: light -> transmissive+ -> opaque surface. A photon refracts through every
+///   transmissive object it meets (mirrored on total internal reflection) and sticks on the first
+///   opaque surface after at least one bounce; an opaque first hit discards it;
+/// - global: at each hit, Russian roulette on r = genrand(0, 1): r < Kd diffuse bounce,
+///   Kd <= r < Kd + Ks mirror bounce, otherwise it sticks. Global photons never transmit.
+/// Both discard a photon that escapes the scene or passes `max_bounce` bounces. No stored photon
+/// has a NaN or infinite coordinate, and no scene can make `shoot()` loop forever.
+#include <photon/math/optics.hpp>
+#include <photon/scene/scene.hpp>
+#include <photon/trace/bundles.hpp>
+#include <photon/trace/photon.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace photon {
+
+/// What the tracer needs of a scene.
+template <class S>
+concept traceable_scene = requires(const S& s, const ray_t& r, const typename S::hit_type& h) {
+    { s.closest_hit(r) } -> std::same_as<std::optional<typename S::hit_type>>;
+    { s.material_at(h) } -> std::same_as<const material&>;
+    { s.lights() } -> std::same_as<const std::vector<light>&>;
+    { s.has_transmissive() } -> std::same_as<bool>;
+    { h.point } -> std::convertible_to<dvec3>;
+    { h.normal } -> std::convertible_to<dvec3>;
+    { h.surface } -> std::convertible_to<std::uint32_t>;
+};
+
+/// The two kinds of photon.
+enum class photon_kind { caustic, global };
+
+/// How one photon's path ended.
+enum class path_end : std::uint8_t {
+    stored,           ///< it stuck (the assignment's `true`)
+    escaped,          ///< it hit nothing
+    bounce_limit,     ///< it bounced more than max_bounce times
+    opaque_first_hit, ///< caustic only: its first hit was opaque
+    non_finite,       ///< its hit point was not finite (never stored; never seen in practice)
+};
+
+/// Tracer settings.
+struct tracer_options {
+    std::uint64_t seed = 1; ///< spec: the `srand` seed (glibc's default is 1)
+    int max_bounce = 5;     ///< a path with bounce > max_bounce is discarded
+    /// Give up a light's share when this many photons were emitted and none stuck.
+    std::uint64_t give_up_after = 1'000'000;
+    /// Give up a light's share when it emitted this many times its share.
+    std::uint64_t max_emitted_per_photon = 10'000;
+};
+
+/// How many photons of each kind to store.
+struct shoot_request {
+    std::size_t caustic = 250'000;
+    std::size_t global = 250'000;
+};
+
+/// Counts of one pass.
+struct pass_stats {
+    photon_kind kind = photon_kind::caustic;
+    std::size_t requested = 0;
+    std::size_t stored = 0;
+    std::uint64_t emitted = 0;
+    std::uint64_t escaped = 0;
+    std::uint64_t bounce_limit = 0;
+    std::uint64_t opaque_first_hit = 0;
+    std::uint64_t non_finite = 0;
+    bool skipped = false; ///< the pass did not run (see `note`)
+    bool gave_up = false; ///< emission stopped before `requested` were stored (see `note`)
+    std::string note;     ///< why, in a sentence; empty when all went as asked
+
+    /// Photons emitted and not stored.
+    [[nodiscard]] std::uint64_t discarded() const noexcept {
+        return escaped + bounce_limit + opaque_first_hit + non_finite;
+    }
+};
+
+/// The photons of one pass and its counts.
+template <class Storage>
+struct pass_result {
+    Storage photons;
+    pass_stats stats;
+};
+
+/// Both passes.
+template <class Storage>
+struct shoot_result {
+    pass_result<Storage> caustic;
+    pass_result<Storage> global;
+};
+
+/// The photon tracer over a Scene with the policies of a Bundle (see bundles.hpp).
+template <class Scene, class Bundle = spec_bundle>
+class photon_tracer {
+    static_assert(traceable_scene<Scene>, "photon::photon_tracer: Scene must satisfy photon::traceable_scene");
+    static_assert(uniform_random_source<typename Bundle::rng>,
+                  "photon::photon_tracer: Bundle::rng must satisfy photon::uniform_random_source");
+    static_assert(direction_sampler<typename Bundle::directions, typename Bundle::rng>,
+                  "photon::photon_tracer: Bundle::directions must satisfy photon::direction_sampler");
+    static_assert(refraction_policy<typename Bundle::refraction>,
+                  "photon::photon_tracer: Bundle::refraction must satisfy photon::refraction_policy");
+    static_assert(photon_storage<typename Bundle::storage>,
+                  "photon::photon_tracer: Bundle::storage must satisfy photon::photon_storage");
+    static_assert(flux_policy<typename Bundle::flux>,
+                  "photon::photon_tracer: Bundle::flux must satisfy photon::flux_policy");
+
+public:
+    using scene_type = Scene;
+    using bundle = Bundle;
+    using rng_type = typename Bundle::rng;
+    using storage_type = typename Bundle::storage;
+
+    /// A tracer over `scene` (kept by reference: it must outlive the tracer).
+    explicit photon_tracer(const Scene& scene, tracer_options options = {})
+        : scene_(&scene), options_(options), rng_(options.seed) {}
+
+    /// Both passes, caustic first, from one random sequence (the spec's single `srand`).
+    [[nodiscard]] shoot_result<storage_type> shoot(const shoot_request& request = {}) {
+        shoot_result<storage_type> out;
+        out.caustic = shoot_caustic(request.caustic);
+        out.global = shoot_global(request.global);
+        return out;
+    }
+
+    /// Stores n caustic photons. Skipped, with a note, when no object is transmissive.
+    [[nodiscard]] pass_result<storage_type> shoot_caustic(std::size_t n) {
+        if (n > 0 && !scene_->has_transmissive()) {
+            pass_result<storage_type> out;
+            out.stats.kind = photon_kind::caustic;
+            out.stats.requested = n;
+            out.stats.skipped = true;
+            out.stats.note = "no transmissive object in the scene: the caustic pass is skipped";
+            return out;
+        }
+        return run_pass(photon_kind::caustic, n);
+    }
+
+    /// Stores n global photons.
+    [[nodiscard]] pass_result<storage_type> shoot_global(std::size_t n) {
+        return run_pass(photon_kind::global, n);
+    }
+
+    /// Traces one caustic photon from its current position and direction, drawing from rng,
+    /// starting at `bounce`. On `path_end::stored` the photon has stuck.
+    [[nodiscard]] path_end caustic(photon_t& p, rng_type& rng, int bounce = 0) const {
+        (void)rng; // the spec's caustic path draws no random number; a Fresnel policy would
+        for (;; ++bounce) {
+            if (bounce > options_.max_bounce) return path_end::bounce_limit;
+            const auto h = scene_->closest_hit(p);
+            if (!h) return path_end::escaped;
+            const material& m = scene_->material_at(*h);
+            if (m.transmissive()) {
+                const dvec3 u = p.direction();
+                const std::optional<dvec3> t = refraction_.transmit(u, h->normal, m.ior);
+                const dvec3 w = t ? *t : reflect(u, h->normal); // TIR: mirror
+                p.reset(spawn_origin(dvec3(h->point), dvec3(h->normal), w), w);
+                continue;
+            }
+            if (bounce == 0) return path_end::opaque_first_hit;
+            return stick(p, *h);
+        }
+    }
+
+    /// Traces one global photon (Russian roulette at every hit).
+    [[nodiscard]] path_end global(photon_t& p, rng_type& rng, int bounce = 0) const {
+        for (;; ++bounce) {
+            if (bounce > options_.max_bounce) return path_end::bounce_limit;
+            const auto h = scene_->closest_hit(p);
+            if (!h) return path_end::escaped;
+            const material& m = scene_->material_at(*h);
+            const double kd = m.kd();
+            const double ks = m.ks();
+            // Half-open intervals decide the ties the assignment's strict comparisons leave open.
+            const double roulette = genrand(rng, 0.0, 1.0);
+            const dvec3 u = p.direction();
+            dvec3 w;
+            if (roulette < kd) {
+                w = directions_.diffuse(rng, dvec3(h->normal), u);
+                p.set_power(flux_.after_diffuse(p.power(), m));
+            } else if (roulette < kd + ks) {
+                w = reflect(u, dvec3(h->normal));
+                p.set_power(flux_.after_specular(p.power(), m));
+            } else {
+                return stick(p, *h);
+            }
+            p.reset(spawn_origin(dvec3(h->point), dvec3(h->normal), w), w);
+        }
+    }
+
+    /// The tracer's own random sequence (shoot draws from it).
+    [[nodiscard]] rng_type& rng() noexcept { return rng_; }
+    [[nodiscard]] const tracer_options& options() const noexcept { return options_; }
+    /// The policy objects, to set their parameters (e.g. `refraction().n_outside`).
+    [[nodiscard]] typename Bundle::refraction& refraction() noexcept { return refraction_; }
+    [[nodiscard]] typename Bundle::directions& directions() noexcept { return directions_; }
+    [[nodiscard]] typename Bundle::flux& flux() noexcept { return flux_; }
+    [[nodiscard]] const Scene& scene() const noexcept { return *scene_; }
+
+private:
+    template <class Hit>
+    static path_end stick(photon_t& p, const Hit& h) {
+        const dvec3 point(h.point);
+        if (!is_finite(point) || !is_finite(p.power())) return path_end::non_finite;
+        p.stick(point, h.surface);
+        return path_end::stored;
+    }
+
+    pass_result<storage_type> run_pass(photon_kind kind, std::size_t n) {
+        pass_result<storage_type> out;
+        pass_stats& stats = out.stats;
+        stats.kind = kind;
+        stats.requested = n;
+        const auto& lights = scene_->lights();
+        if (n == 0) return out;
+        if (lights.empty()) {
+            stats.skipped = true;
+            stats.note = "the scene has no light: no photon is emitted";
+            return out;
+        }
+        out.photons.reserve(n);
+        const std::vector<std::size_t> shares = flux_.shares(lights, n);
+        std::vector<photon_t> batch;
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+            const light& source = lights[k];
+            const std::size_t share = shares[k];
+            batch.clear();
+            batch.reserve(share);
+            std::uint64_t emitted = 0;
+            const std::uint64_t cap = options_.max_emitted_per_photon * std::max<std::uint64_t>(share, 1);
+            while (batch.size() < share) {
+                if ((emitted >= options_.give_up_after && batch.empty()) || emitted >= cap) {
+                    stats.gave_up = true;
+                    stats.note = "light '" + source.name + "' stored " + std::to_string(batch.size()) +
+                                 " of " + std::to_string(share) + " photons in " +
+                                 std::to_string(emitted) + " emitted; emission stopped";
+                    break;
+                }
+                ++emitted;
+                photon_t p(source.location, directions_.emit(rng_), flux_.emitted_power(source));
+                const path_end end = kind == photon_kind::caustic ? caustic(p, rng_) : global(p, rng_);
+                count(stats, end);
+                if (end == path_end::stored) batch.push_back(p);
+            }
+            stats.emitted += emitted;
+            for (photon_t& p : batch) {
+                p.set_power(flux_.finish(p.power(), emitted));
+                out.photons.push_back(p);
+            }
+        }
+        stats.stored = out.photons.size();
+        return out;
+    }
+
+    static void count(pass_stats& stats, path_end end) noexcept {
+        switch (end) {
+        case path_end::stored: break;
+        case path_end::escaped: ++stats.escaped; break;
+        case path_end::bounce_limit: ++stats.bounce_limit; break;
+        case path_end::opaque_first_hit: ++stats.opaque_first_hit; break;
+        case path_end::non_finite: ++stats.non_finite; break;
+        }
+    }
+
+    const Scene* scene_;
+    tracer_options options_;
+    rng_type rng_;
+    [[no_unique_address]] typename Bundle::directions directions_{};
+    [[no_unique_address]] typename Bundle::refraction refraction_{};
+    [[no_unique_address]] typename Bundle::flux flux_{};
+};
+
+} // namespace photon
