@@ -1,0 +1,19 @@
+# Example programs. They may use well-kept Debian libraries the headers do not need:
+# CLI11 for arguments, stb_image_write (libstb-dev) for PNG.
+find_package(CLI11 CONFIG REQUIRED)
+find_path(PHOTON_STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_library(PHOTON_STB_LIBRARY stb REQUIRED)
+
+add_library(photon_example_support INTERFACE)
+target_include_directories(photon_example_support SYSTEM INTERFACE ${PHOTON_STB_INCLUDE_DIR})
+target_link_libraries(photon_example_support INTERFACE ${PHOTON_STB_LIBRARY} CLI11::CLI11)
+
+add_executable(photon-shoot photon_shoot.cpp)
+target_link_libraries(photon-shoot PRIVATE photon::photon photon_example_support photon_warnings)
+if(PHOTON_WITH_OPENMESH AND EXISTS ${PROJECT_SOURCE_DIR}/include/photon/mesh/mesh.hpp)
+  target_link_libraries(photon-shoot PRIVATE photon::openmesh)
+  target_compile_definitions(photon-shoot PRIVATE PHOTON_SHOOT_WITH_MESH=1)
+endif()
+
+add_executable(photon-minimal minimal.cpp)
+target_link_libraries(photon-minimal PRIVATE photon::photon photon_warnings)

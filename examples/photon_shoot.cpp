@@ -1,0 +1,158 @@
+// photon-shoot: the assignment's main job. Reads a scene, shoots caustic and global photons,
+// writes DIR/{caustic,global,photons}.txt (one photon a line, `x y z`) and the three pictures
+// DIR/{caustic,global,photons}.png seen from the scene's camera, and prints what happened.
+// Exit status: 0 done, 2 bad scene or argument (nothing written), 1 any other failure.
+#include <photon/photon.hpp>
+#ifdef PHOTON_SHOOT_WITH_MESH
+#include <photon/mesh/mesh.hpp>
+#endif
+
+#include <CLI/CLI.hpp>
+#include <stb_image_write.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+namespace {
+
+struct settings {
+    std::string scene;
+    std::size_t caustic = 250'000;
+    std::size_t global = 250'000;
+    std::string policy = "spec";
+    std::uint64_t seed = 1;
+    int max_bounce = 5;
+    std::string out = "out";
+    bool lenient = false;
+};
+
+#ifdef PHOTON_SHOOT_WITH_MESH
+using scene_type = photon::scene<photon::sphere, photon::plane, photon::triangle_mesh>;
+#else
+using scene_type = photon::scene<photon::sphere, photon::plane>;
+#endif
+
+std::string png_bytes(const photon::raster& image) {
+    std::string bytes;
+    const auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
+    };
+    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(),
+                                image.width * 3))
+        throw std::runtime_error("cannot encode a PNG picture");
+    return bytes;
+}
+
+void print_stats(const photon::pass_stats& s, double seconds) {
+    const char* kind = s.kind == photon::photon_kind::caustic ? "caustic" : "global";
+    if (s.skipped) {
+        std::printf("%-8s skipped: %s\n", kind, s.note.c_str());
+        return;
+    }
+    std::printf("%-8s %zu stored of %zu requested, %llu emitted, in %.2f s\n", kind, s.stored,
+                s.requested, static_cast<unsigned long long>(s.emitted), seconds);
+    std::printf("%-8s discarded %llu: %llu escaped, %llu bounce limit, %llu opaque first hit",
+                "", static_cast<unsigned long long>(s.discarded()),
+                static_cast<unsigned long long>(s.escaped), static_cast<unsigned long long>(s.bounce_limit),
+                static_cast<unsigned long long>(s.opaque_first_hit));
+    if (s.non_finite > 0) std::printf(", %llu non-finite", static_cast<unsigned long long>(s.non_finite));
+    std::printf("\n");
+    if (s.gave_up) std::printf("%-8s warning: %s\n", "", s.note.c_str());
+}
+
+template <class Bundle>
+int run(const scene_type& scene, const settings& how) {
+    using clock = std::chrono::steady_clock;
+    photon::photon_tracer<scene_type, Bundle> tracer(
+        scene, {.seed = how.seed, .max_bounce = how.max_bounce});
+
+    auto start = clock::now();
+    const auto caustic = tracer.shoot_caustic(how.caustic);
+    const double caustic_seconds = std::chrono::duration<double>(clock::now() - start).count();
+    print_stats(caustic.stats, caustic_seconds);
+    start = clock::now();
+    const auto global = tracer.shoot_global(how.global);
+    const double global_seconds = std::chrono::duration<double>(clock::now() - start).count();
+    print_stats(global.stats, global_seconds);
+
+    // Photon files.
+    start = clock::now();
+    const std::filesystem::path dir(how.out);
+    std::filesystem::create_directories(dir);
+    photon::output_files files;
+    photon::detail::char_buffer text;
+    photon::format_positions(caustic.photons, text);
+    const std::size_t caustic_bytes = text.size();
+    files.write(dir / "caustic.txt", {text.data(), caustic_bytes});
+    photon::format_positions(global.photons, text);
+    files.write(dir / "global.txt", {text.data() + caustic_bytes, text.size() - caustic_bytes});
+    files.write(dir / "photons.txt", {text.data(), text.size()});
+
+    // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
+    // both kinds, caustic photons in gold so the focus stands out.
+    if (!scene.view()) std::printf("note: the scene has no camera; the pictures use the default one\n");
+    const photon::camera view = scene.view().value_or(photon::camera{});
+    std::vector<photon::dvec3> colours;
+    for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
+    const auto by_surface = [&](const photon::photon_t& p) {
+        return p.surface() < colours.size() ? colours[p.surface()] : photon::dvec3(1.0);
+    };
+    const auto gold = [](const photon::photon_t&) { return photon::dvec3(1.0, 0.8, 0.25); };
+    photon::photon_picture caustic_picture(view), global_picture(view), both_picture(view);
+    caustic_picture.add_all(caustic.photons, by_surface);
+    global_picture.add_all(global.photons, by_surface);
+    both_picture.add_all(global.photons, by_surface);
+    both_picture.add_all(caustic.photons, gold);
+    files.write(dir / "caustic.png", png_bytes(caustic_picture.render()));
+    files.write(dir / "global.png", png_bytes(global_picture.render()));
+    files.write(dir / "photons.png", png_bytes(both_picture.render()));
+    files.commit();
+    const double write_seconds = std::chrono::duration<double>(clock::now() - start).count();
+    std::printf("wrote %s/{caustic,global,photons}.txt and .png in %.2f s\n", how.out.c_str(), write_seconds);
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    settings how;
+    CLI::App app{"Shoots caustic and global photons through a scene (the photon pass of the "
+                 "photon-mapping assignment) and writes photon files and pictures."};
+    app.add_option("scene", how.scene, "scene file (e.g. scenes/airball.txt)")->required();
+    app.add_option("--caustic", how.caustic, "caustic photons to store")->capture_default_str();
+    app.add_option("--global", how.global, "global photons to store")->capture_default_str();
+    app.add_option("--policy", how.policy, "policy bundle: spec (the assignment) or physical")
+        ->check(CLI::IsMember({"spec", "physical"}))
+        ->capture_default_str();
+    app.add_option("--seed", how.seed, "random seed (spec: the srand seed)")->capture_default_str();
+    app.add_option("--max-bounce", how.max_bounce, "discard paths with more bounces")
+        ->check(CLI::Range(0, 1000))
+        ->capture_default_str();
+    app.add_option("--out", how.out, "output folder")->capture_default_str();
+    app.add_flag("--lenient", how.lenient, "skip unknown words in the scene with a warning");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int status = app.exit(e); // prints help (0) or the error
+        return status == 0 ? 0 : 2;
+    }
+
+    try {
+        const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
+        for (const auto& w : description.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        const auto scene = photon::make_scene<scene_type>(description);
+        if (scene.lights().empty())
+            throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: there is nothing to shoot");
+        return how.policy == "spec" ? run<photon::spec_bundle>(scene, how)
+                                    : run<photon::physical_bundle>(scene, how);
+    } catch (const photon::parse_error& e) {
+        std::fprintf(stderr, "photon-shoot: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "photon-shoot: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,1 @@
+photon_add_test(test_io io_test.cpp)

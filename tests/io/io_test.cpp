@@ -1,0 +1,121 @@
+// Photon files, all-or-nothing output, and pictures through the camera.
+#include <photon/io/output_files.hpp>
+#include <photon/io/photon_file.hpp>
+#include <photon/io/picture.hpp>
+#include <photon/store/storage.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using photon::dvec3;
+
+namespace {
+std::filesystem::path fresh_dir(const std::string& name) {
+    const auto dir = std::filesystem::temp_directory_path() / ("photon-io-test-" + name);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+} // namespace
+
+TEST_CASE("a photon file is one 'x y z' line a photon and reads back exactly", "[io]") {
+    photon::contiguous_storage photons;
+    photons.push_back(photon::photon_t({0.1, -0.2, 3e-7}, {0, 1, 0}));
+    photons.push_back(photon::photon_t({1.0 / 3.0, 1e300, -0.0}, {0, 1, 0}));
+    std::ostringstream out;
+    photon::write_positions(out, photons);
+    CHECK(out.str() == "0.1 -0.2 3e-07\n0.3333333333333333 1e+300 -0\n");
+    const auto back = photon::parse_positions(out.str(), "p.txt");
+    REQUIRE(back.size() == 2);
+    CHECK(back[0] == photons[0].position());
+    CHECK(back[1] == photons[1].position());
+}
+
+TEST_CASE("a malformed photon line is named by file, line and column", "[io]") {
+    auto message = [](const std::string& text) {
+        try {
+            (void)photon::parse_positions(text, "p.txt");
+        } catch (const photon::parse_error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK(message("1 2 3\n4 5 x\n") == "p.txt:2:5: expected a number for z, got 'x'");
+    CHECK(message("1 2 3\n4 5\n") == "p.txt:2:4: expected 3 numbers 'x y z', got 2");
+    CHECK(message("1 2 3\n\n") == "p.txt:2:1: expected 3 numbers 'x y z', got 0 (empty line)");
+    CHECK(message("1 2 3 4\n") == "p.txt:1:7: expected the end of the line after 'x y z', got '4'");
+    CHECK(message("nan 2 3\n") == "p.txt:1:1: expected a finite number for x, got 'nan'");
+    CHECK(message("1 2 3") == "no error"); // the last newline may be missing
+    CHECK(message("") == "no error");
+}
+
+TEST_CASE("output_files writes all files or none", "[io]") {
+    const auto dir = fresh_dir("all-or-none");
+    {
+        photon::output_files files;
+        files.write(dir / "a.txt", "one\n");
+        files.write(dir / "b.txt", "two\n");
+        CHECK_FALSE(std::filesystem::exists(dir / "a.txt")); // nothing in place before commit
+    } // abandoned: no commit
+    CHECK(std::filesystem::is_empty(dir));
+    try {
+        photon::output_files files;
+        files.write(dir / "a.txt", "one\n");
+        files.write(dir / "missing-folder" / "b.txt", "two\n"); // fails
+        files.commit();
+    } catch (const std::runtime_error& e) {
+        CHECK_THAT(e.what(), Catch::Contains("cannot write"));
+    }
+    CHECK(std::filesystem::is_empty(dir)); // the first file's temporary is gone too
+    photon::output_files files;
+    files.write(dir / "a.txt", "one\n");
+    files.commit();
+    std::ifstream in(dir / "a.txt");
+    std::string line;
+    std::getline(in, line);
+    CHECK(line == "one");
+    std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the camera projects each pixel's point back to its own pixel", "[camera]") {
+    const photon::camera view; // airball's: 640x480 over 8x6, eye (4, 3, 6)
+    for (int i : {0, 1, 320, 639})
+        for (int j : {0, 240, 479}) {
+            const auto at = view.project(view.pixel_point(i, j));
+            REQUIRE(at);
+            CHECK(at->column == Approx(double(i)));
+            CHECK(at->row == Approx(double(479 - j))); // row j = H-1 is the top row
+        }
+    // A point further back on the eye's line through a pixel lands on the same pixel.
+    const dvec3 eye = view.viewpoint, pixel = view.pixel_point(100, 50);
+    const auto far = view.project(eye + 3.0 * (pixel - eye));
+    REQUIRE(far);
+    CHECK(far->column == Approx(100.0));
+    CHECK(far->row == Approx(429.0));
+    CHECK_FALSE(view.project({4, 3, 7})); // behind the eye
+}
+
+TEST_CASE("a picture draws photons where the camera sees them", "[picture]") {
+    photon::camera view;
+    view.width = 11;
+    view.height = 11;
+    view.world_width = 10;
+    view.world_height = 10;
+    view.viewpoint = {5, 5, 10};
+    photon::photon_picture picture(view);
+    CHECK(picture.add({5, 5, -10}, {1, 0, 0}));  // the centre
+    CHECK(picture.add({0, 10, 0}, {0, 1, 0}));   // the top-left pixel
+    CHECK_FALSE(picture.add({50, 5, 0}, {1, 1, 1})); // outside the picture
+    const photon::raster image = picture.render();
+    REQUIRE(image.rgb.size() == 11 * 11 * 3);
+    const auto pixel = [&](int column, int row) {
+        const std::size_t i = 3 * (std::size_t(row) * 11 + std::size_t(column));
+        return dvec3(image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]);
+    };
+    CHECK(pixel(5, 5) == dvec3(255, 0, 0));
+    CHECK(pixel(0, 0) == dvec3(0, 255, 0));
+    CHECK(pixel(1, 1) == dvec3(0, 0, 0));
+}

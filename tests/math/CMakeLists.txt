@@ -1,0 +1,1 @@
+photon_add_test(test_math intersect_test.cpp optics_test.cpp)

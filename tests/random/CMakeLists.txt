@@ -1,0 +1,1 @@
+photon_add_test(test_random random_test.cpp)

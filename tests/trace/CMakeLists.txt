@@ -1,0 +1,1 @@
+photon_add_test(test_trace tracer_test.cpp storage_test.cpp)

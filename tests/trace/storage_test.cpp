@@ -1,0 +1,109 @@
+// Photons and their storage: copy and assignment, exact stream round trip, and the spec's vector
+// of pointers owning nothing by hand.
+#include <photon/store/storage.hpp>
+#include <photon/random/pcg32.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <limits>
+#include <sstream>
+
+using photon::dvec3;
+using photon::photon_t;
+
+namespace {
+double random_double(photon::pcg32& rng) { // any finite double: random bits, exponents and all
+    for (;;) {
+        const std::uint64_t bits = (std::uint64_t(rng.next()) << 32) | rng.next();
+        const double d = std::bit_cast<double>(bits);
+        if (std::isfinite(d)) return d;
+    }
+}
+bool same_bits(const dvec3& a, const dvec3& b) {
+    for (int k = 0; k < 3; ++k)
+        if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
+    return true;
+}
+bool same_bits(const photon_t& a, const photon_t& b) { // == would call -0.0 and 0.0 equal
+    return same_bits(a.position(), b.position()) && same_bits(a.direction(), b.direction()) &&
+           same_bits(a.power(), b.power()) && a.surface() == b.surface();
+}
+} // namespace
+
+TEST_CASE("photon_t is a ray_t with power, copyable and assignable", "[photon]") {
+    static_assert(std::is_base_of_v<photon::ray_t, photon_t>);
+    static_assert(std::is_copy_constructible_v<photon_t> && std::is_copy_assignable_v<photon_t>);
+    photon_t p({1, 2, 3}, {0, -1, 0});
+    CHECK(p.power() == dvec3(100.0)); // the spec's initial power
+    CHECK(p.surface() == photon_t::no_surface);
+    photon_t q = p;
+    q.stick({4, 5, 6}, 3);
+    CHECK(p.position() == dvec3(1, 2, 3));
+    p = q;
+    CHECK(p == q);
+    const photon::ray_t& as_ray = p;
+    CHECK(as_ray.origin() == dvec3(4, 5, 6));
+}
+
+TEST_CASE("operator<< and operator>> round-trip photons bit for bit", "[photon]") {
+    photon::pcg32 rng(123);
+    std::stringstream text;
+    std::vector<photon_t> written;
+    for (int i = 0; i < 2000; ++i) {
+        photon_t p({random_double(rng), random_double(rng), random_double(rng)},
+                   {random_double(rng), random_double(rng), random_double(rng)},
+                   {random_double(rng), random_double(rng), random_double(rng)});
+        p.stick(p.position(), rng.next());
+        written.push_back(p);
+        text << p << '\n';
+    }
+    photon_t extreme({std::numeric_limits<double>::denorm_min(), -0.0, std::numeric_limits<double>::max()},
+                     {1e-300, -1e300, 0.1});
+    written.push_back(extreme);
+    text << extreme << '\n';
+    for (const photon_t& expected : written) {
+        photon_t read;
+        REQUIRE(text >> read);
+        CHECK(same_bits(read, expected));
+    }
+    photon_t none;
+    CHECK_FALSE(text >> none);
+}
+
+TEST_CASE("operator>> fails on a malformed photon and leaves the target alone", "[photon]") {
+    std::istringstream text("1 2 3 0 -1 0 100 100 abc 0");
+    photon_t p({7, 7, 7}, {0, 0, 1});
+    const photon_t before = p;
+    CHECK_FALSE(text >> p);
+    CHECK(p == before);
+}
+
+TEST_CASE("pointer_storage: the assignment's vector of pointers, owning its photons", "[storage]") {
+    photon::pointer_storage s;
+    for (int i = 0; i < 10000; ++i) s.push_back(photon_t({double(i), 0, 0}, {0, 1, 0}));
+    const std::vector<photon_t*>& pointers = s.pointers();
+    REQUIRE(pointers.size() == 10000);
+    for (int i = 0; i < 10000; ++i) CHECK(pointers[std::size_t(i)]->position().x == double(i));
+
+    photon::pointer_storage copy = s; // a deep copy: its pointers point into itself
+    CHECK(copy.pointers()[5] != s.pointers()[5]);
+    CHECK(*copy.pointers()[5] == *s.pointers()[5]);
+    photon::pointer_storage moved = std::move(copy);
+    CHECK(moved[9999].position().x == 9999.0);
+    std::size_t count = 0;
+    for (const photon_t& p : moved) count += p.position().x >= 0 ? 1 : 0;
+    CHECK(count == 10000);
+    s = moved;
+    CHECK(s.pointers()[0] != moved.pointers()[0]);
+    s.clear();
+    CHECK(s.size() == 0);
+}
+
+TEST_CASE("contiguous_storage keeps photons side by side", "[storage]") {
+    photon::contiguous_storage s;
+    s.push_back(photon_t({1, 0, 0}, {0, 1, 0}));
+    s.push_back(photon_t({2, 0, 0}, {0, 1, 0}));
+    CHECK(&s.photons()[1] == &s.photons()[0] + 1);
+    CHECK(s[1].position().x == 2.0);
+}
