@@ -4,8 +4,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
 #include <string>
 #include <variant>
 
@@ -80,7 +83,8 @@ TEST_CASE("unknown attributes are rejected, naming the block and what it takes",
 }
 
 TEST_CASE("a missing '{' is reported at the token found instead", "[parser][errors]") {
-    check_error("sphere ball material m }", 1, 13, "expected '{' after sphere 'ball', got 'material'");
+    check_error("sphere ball material m }", 1, 13,
+                "expected '{' after sphere 'ball', got 'material'");
     check_error("camera c\n", 2, 1, "expected '{' after camera 'c', got end of file");
     check_error("light l }", 1, 9, "expected '{' after light 'l', got '}'");
 }
@@ -128,7 +132,8 @@ TEST_CASE("NaN, infinity and out-of-range numbers are rejected", "[parser][error
 
 TEST_CASE("a block needs a name", "[parser][errors]") {
     check_error("sphere { }", 1, 8, "expected a name after 'sphere', got '{'");
-    check_error("material m { }\nmaterial", 2, 9, "expected a name after 'material', got end of file");
+    check_error("material m { }\nmaterial", 2, 9,
+                "expected a name after 'material', got end of file");
     check_error("light } ", 1, 7, "expected a name after 'light', got '}'");
 }
 
@@ -158,7 +163,8 @@ TEST_CASE("object materials must exist and are required", "[parser][errors]") {
                 "expected 'material NAME' in plane 'p' (every object needs a material)");
     check_error("mesh x { file a.off }", 1, 1,
                 "expected 'material NAME' in mesh 'x' (every object needs a material)");
-    check_error("sphere s { material }", 1, 21, "expected a material name after 'material', got '}'");
+    check_error("sphere s { material }", 1, 21,
+                "expected a material name after 'material', got '}'");
     check_error("sphere s { material", 1, 20,
                 "expected a material name after 'material', got end of file");
 }
@@ -173,22 +179,34 @@ TEST_CASE("geometry values are checked at their tokens", "[parser][errors]") {
     check_error("plane p { normal 1e200 1 0 }", 1, 11,
                 "expected a normal whose squared length fits a double after 'normal', got '1e200 1 0'");
     check_error("sphere s { radius 0 }", 1, 19, "expected a number > 0 after 'radius', got '0'");
-    check_error("sphere s { radius -1.5 }", 1, 19, "expected a number > 0 after 'radius', got '-1.5'");
+    check_error("sphere s { radius -1.5 }", 1, 19,
+                "expected a number > 0 after 'radius', got '-1.5'");
 }
 
 TEST_CASE("camera values are checked at their tokens", "[parser][errors]") {
     // pixeldim: integers >= 2 (the image's W-1 and H-1 are divisors).
-    check_error("camera c { pixeldim 0 480 }", 1, 21, "expected 2 integers >= 2 after 'pixeldim', got '0'");
-    check_error("camera c { pixeldim 640 1 }", 1, 25, "expected 2 integers >= 2 after 'pixeldim', got '1'");
-    check_error("camera c { pixeldim -3 4 }", 1, 21, "expected 2 integers >= 2 after 'pixeldim', got '-3'");
-    check_error("camera c { pixeldim 2.5 4 }", 1, 21, "expected 2 integers >= 2 after 'pixeldim', got '2.5'");
-    check_error("camera c { pixeldim 1e10 4 }", 1, 21, "expected 2 integers >= 2 after 'pixeldim', got '1e10'");
-    check_error("camera c { pixeldim nan 4 }", 1, 21, "expected 2 integers >= 2 after 'pixeldim', got 'nan'");
-    check_error("camera c { pixeldim wide 4 }", 1, 21, "expected 2 integers >= 2 after 'pixeldim', got 'wide'");
-    check_error("camera c { pixeldim 640 }", 1, 25, "expected 2 integers >= 2 after 'pixeldim', got '}'");
-    check_error("camera c { worlddim 8 0 }", 1, 23, "expected a number > 0 after 'worlddim', got '0'");
-    check_error("camera c { worlddim -8 6 }", 1, 21, "expected a number > 0 after 'worlddim', got '-8'");
-    check_error("camera c { viewpoint 4 3 }", 1, 26, "expected 3 numbers after 'viewpoint', got '}'");
+    check_error("camera c { pixeldim 0 480 }", 1, 21,
+                "expected 2 integers >= 2 after 'pixeldim', got '0'");
+    check_error("camera c { pixeldim 640 1 }", 1, 25,
+                "expected 2 integers >= 2 after 'pixeldim', got '1'");
+    check_error("camera c { pixeldim -3 4 }", 1, 21,
+                "expected 2 integers >= 2 after 'pixeldim', got '-3'");
+    check_error("camera c { pixeldim 2.5 4 }", 1, 21,
+                "expected 2 integers >= 2 after 'pixeldim', got '2.5'");
+    check_error("camera c { pixeldim 1e10 4 }", 1, 21,
+                "expected 2 integers >= 2 after 'pixeldim', got '1e10'");
+    check_error("camera c { pixeldim nan 4 }", 1, 21,
+                "expected 2 integers >= 2 after 'pixeldim', got 'nan'");
+    check_error("camera c { pixeldim wide 4 }", 1, 21,
+                "expected 2 integers >= 2 after 'pixeldim', got 'wide'");
+    check_error("camera c { pixeldim 640 }", 1, 25,
+                "expected 2 integers >= 2 after 'pixeldim', got '}'");
+    check_error("camera c { worlddim 8 0 }", 1, 23,
+                "expected a number > 0 after 'worlddim', got '0'");
+    check_error("camera c { worlddim -8 6 }", 1, 21,
+                "expected a number > 0 after 'worlddim', got '-8'");
+    check_error("camera c { viewpoint 4 3 }", 1, 26,
+                "expected 3 numbers after 'viewpoint', got '}'");
 }
 
 TEST_CASE("a transmissive material needs an ior > 0", "[parser][errors]") {
@@ -202,14 +220,16 @@ TEST_CASE("a transmissive material needs an ior > 0", "[parser][errors]") {
 }
 
 TEST_CASE("mesh blocks are checked", "[parser][errors][mesh]") {
-    check_error("material m { }\nmesh bunny { material m scale 2 }", 2, 1, "expected 'file PATH' in mesh 'bunny'");
+    check_error("material m { }\nmesh bunny { material m scale 2 }", 2, 1,
+                "expected 'file PATH' in mesh 'bunny'");
     check_error("mesh x { material m file }", 1, 26, "expected a file path after 'file', got '}'");
     check_error("mesh x { file", 1, 14, "expected a file path after 'file', got end of file");
     check_error("mesh x { scale 0 }", 1, 16, "expected a number > 0 after 'scale', got '0'");
     check_error("mesh x { scale -2 }", 1, 16, "expected a number > 0 after 'scale', got '-2'");
     check_error("mesh x { rotate 0 0 0 45 }", 1, 10,
                 "expected a non-zero rotation axis after 'rotate', got '0 0 0'");
-    check_error("mesh x { rotate 0 1 0 quarter }", 1, 23, "expected 4 numbers after 'rotate', got 'quarter'");
+    check_error("mesh x { rotate 0 1 0 quarter }", 1, 23,
+                "expected 4 numbers after 'rotate', got 'quarter'");
     check_error("mesh x { translate 1 2 }", 1, 24, "expected 3 numbers after 'translate', got '}'");
 }
 
@@ -297,13 +317,46 @@ TEST_CASE("lenient mode still rejects everything but unknown words", "[parser][l
                 "expected '}' to close texture 'wood' (opened at t.txt:1:1), got end of file", lenient);
     check_error("sphere s { material steel }", 1, 21,
                 "unknown material 'steel' for sphere 's' (no material block has that name)", lenient);
-    check_error("sphere s { radius abc }", 1, 19, "expected a number after 'radius', got 'abc'", lenient);
+    check_error("sphere s { radius abc }", 1, 19,
+                "expected a number after 'radius', got 'abc'", lenient);
     check_error("material m { ambient 1 1 1\nsphere s { material m }", 2, 1,
                 "expected '}' to close material 'm' (opened at t.txt:1:1), got 'sphere'", lenient);
-    check_error("sphere s material m }", 1, 10, "expected '{' after sphere 's', got 'material'", lenient);
+    check_error("sphere s material m }", 1, 10,
+                "expected '{' after sphere 's', got 'material'", lenient);
     check_error("material m { } }", 1, 16,
                 "expected a block kind (camera, light, material, plane, sphere or mesh), got '}'", lenient);
     check_error("light l { glow 1", 1, 17,
                 "expected '}' to close light 'l' (opened at t.txt:1:1), got end of file", lenient);
-    check_error("sphere s { radius 0 }", 1, 19, "expected a number > 0 after 'radius', got '0'", lenient);
+    check_error("sphere s { radius 0 }", 1, 19,
+                "expected a number > 0 after 'radius', got '0'", lenient);
+}
+
+TEST_CASE("token soup is either read or rejected with a position inside the text", "[parser][errors]") {
+    // Fixed seed: the same soups every run.
+    const std::uint32_t seed = 20240611;
+    INFO("seed " << seed);
+    std::mt19937 rng(seed);
+    const char* const words[] = {"camera", "light", "material", "sphere", "plane", "mesh", "{", "}",
+                                 "m", "x", "radius", "center", "normal", "alpha", "ior", "file",
+                                 "pixeldim", "worlddim", "rotate", "scale", "1", "-2", ".5", "0",
+                                 "nan", "abc", "#", "\n", "foo", "2{", "}}"};
+    const auto count = static_cast<int>(std::size(words));
+    std::uniform_int_distribution<int> pick(0, count - 1);
+    std::uniform_int_distribution<int> length(0, 40);
+    int accepted = 0;
+    for (int round = 0; round < 3000; ++round) {
+        std::string text;
+        for (int n = length(rng); n > 0; --n) (text += words[pick(rng)]) += ' ';
+        const bool lenient_round = round % 2 == 1;
+        INFO("text: " << text << " lenient " << lenient_round);
+        try {
+            (void)photon::parse_scene(text, "t.txt", photon::parse_options{lenient_round});
+            ++accepted;
+        } catch (const photon::parse_error& e) {
+            REQUIRE(e.line() >= 1);
+            REQUIRE(e.column() >= 1);
+            REQUIRE(std::string(e.what()).rfind("t.txt:", 0) == 0);
+        }
+    }
+    CHECK(accepted > 0); // the empty soup, at least
 }

@@ -141,7 +141,7 @@ TEST_CASE("comments run from # to the end of the line", "[parser]") {
     CHECK(s.objects.at(0).where == photon::text_position{"<string>", 5, 1});
 }
 
-TEST_CASE("braces need no spaces; tabs and CRLF are whitespace", "[parser]") {
+TEST_CASE("braces need no spaces, and tabs and CRLF are whitespace", "[parser]") {
     const auto s = parse_scene("material m{diffuse 1 1 1}\r\n\tsphere s{material m}\r\n");
     CHECK(s.materials.at(0).diffuse == dvec3(1));
     REQUIRE(s.objects.size() == 1);

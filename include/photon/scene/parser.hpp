@@ -97,7 +97,7 @@ private:
     }
     static bool is_brace(const scene_token* t) { return t && (t->text == "{" || t->text == "}"); }
 
-    // ---- tokens and messages ---------------------------------------------------------------------
+    // ---- tokens and messages -------------------------------------------------------------------
     const scene_token* peek(std::size_t ahead = 0) const {
         const std::size_t i = next_ + ahead;
         return i < lexed_.tokens.size() ? &lexed_.tokens[i] : nullptr;
@@ -126,7 +126,9 @@ private:
     static std::string got(const scene_token* t) {
         return t ? quote(t->text) : std::string("end of file");
     }
-    static std::string describe(const block& b) { return std::string(b.kind) + " " + quote(b.name); }
+    static std::string describe(const block& b) {
+        return std::string(b.kind) + " " + quote(b.name);
+    }
     /// The tokens [from, next_) as written, separated by spaces.
     std::string spelled(std::size_t from) const {
         std::string s;
@@ -143,7 +145,7 @@ private:
         out_.warnings.push_back(to_string(where) + ": " + message);
     }
 
-    // ---- values ----------------------------------------------------------------------------------
+    // ---- values --------------------------------------------------------------------------------
     /// Takes one of the `count` numbers after `attr`; returns it and its token.
     std::pair<double, const scene_token*> take_number(const scene_token& attr, int count) {
         const scene_token* t = take();
@@ -161,7 +163,8 @@ private:
     /// One of `count` numbers that must be > 0 (radius, worlddim, scale).
     double positive(const scene_token& attr, int count) {
         const auto [value, t] = take_number(attr, count);
-        if (!(value > 0.0)) fail(at(t), "expected a number > 0 after " + quote(attr.text) + ", got " + got(t));
+        if (!(value > 0.0))
+            fail(at(t), "expected a number > 0 after " + quote(attr.text) + ", got " + got(t));
         return value;
     }
     dvec3 triple(const scene_token& attr, int count = 3) {
@@ -178,17 +181,19 @@ private:
         if (v == dvec3(0.0)) fail(at(&attr), "expected a non-zero " + std::string(what) + tail);
         const double squared = glm::dot(v, v);
         if (!(squared > 0.0) || !std::isfinite(squared))
-            fail(at(&attr), "expected a " + std::string(what) + " whose squared length fits a double" + tail);
+            fail(at(&attr),
+                 "expected a " + std::string(what) + " whose squared length fits a double" + tail);
     }
     /// A word value (material name, file path): anything but a brace or the end of the text.
     const scene_token& word(const scene_token& attr, std::string_view what) {
         const scene_token* t = take();
         if (!t || is_brace(t))
-            fail(at(t), "expected " + std::string(what) + " after " + quote(attr.text) + ", got " + got(t));
+            fail(at(t), "expected " + std::string(what) + " after " + quote(attr.text) +
+                            ", got " + got(t));
         return *t;
     }
 
-    // ---- blocks ----------------------------------------------------------------------------------
+    // ---- blocks --------------------------------------------------------------------------------
     void top_level(const scene_token& kind) {
         const std::string_view k = kind.text;
         if (k == "camera") camera_block(open(kind, cameras_));
@@ -198,9 +203,12 @@ private:
         else if (k == "plane") plane_block(open(kind, objects_));
         else if (k == "mesh") mesh_block(open(kind, objects_));
         else if (is_brace(&kind))
-            fail(at(&kind), "expected a block kind (" + std::string(kinds_) + "), got " + got(&kind));
+            fail(at(&kind),
+                 "expected a block kind (" + std::string(kinds_) + "), got " + got(&kind));
         else if (options_.lenient) skip_unknown_block(kind);
-        else fail(at(&kind), "unknown block kind " + quote(k) + " (expected " + std::string(kinds_) + ")");
+        else
+            fail(at(&kind),
+                 "unknown block kind " + quote(k) + " (expected " + std::string(kinds_) + ")");
     }
 
     /// Reads `NAME {` after a kind word and registers the name in its namespace.
@@ -211,7 +219,8 @@ private:
         block b{kind.text, std::string(name->text), at(&kind)};
         if (const auto it = space.find(b.name); it != space.end())
             fail(at(name), "duplicate name " + quote(b.name) + ": " + std::string(it->second.kind) +
-                               " " + quote(b.name) + " is already defined at " + to_string(it->second.where));
+                               " " + quote(b.name) + " is already defined at " +
+                               to_string(it->second.where));
         space.emplace(b.name, definition{kind.text, b.where});
         const scene_token* brace = take();
         if (!brace || brace->text != "{")
@@ -219,7 +228,8 @@ private:
         return b;
     }
 
-    std::string unclosed(std::string_view what, const text_position& where, const scene_token* t) const {
+    std::string unclosed(std::string_view what, const text_position& where,
+                         const scene_token* t) const {
         return "expected '}' to close " + std::string(what) + " (opened at " + to_string(where) +
                "), got " + got(t);
     }
@@ -229,7 +239,8 @@ private:
         const scene_token* t = take();
         if (!t) fail(end_position(), unclosed(describe(b), b.where, t));
         if (t->text == "}") return nullptr;
-        if (t->text == "{") fail(at(t), "expected an attribute of " + describe(b) + " or '}', got '{'");
+        if (t->text == "{")
+            fail(at(t), "expected an attribute of " + describe(b) + " or '}', got '{'");
         return t;
     }
 
@@ -342,7 +353,9 @@ private:
 
     template <class Geometry>
     void add_object(const block& b, const std::optional<material_use>& m, Geometry geometry) {
-        if (!m) fail(b.where, "expected 'material NAME' in " + describe(b) + " (every object needs a material)");
+        if (!m)
+            fail(b.where,
+                 "expected 'material NAME' in " + describe(b) + " (every object needs a material)");
         uses_.push_back(*m);
         object_description d;
         d.name = b.name;
@@ -418,13 +431,15 @@ private:
     /// Object i used uses_[i]; every name must be a material of the file.
     void resolve_materials() {
         std::map<std::string, std::size_t, std::less<>> index;
-        for (std::size_t i = 0; i < out_.materials.size(); ++i) index.emplace(out_.materials[i].name, i);
+        for (std::size_t i = 0; i < out_.materials.size(); ++i)
+            index.emplace(out_.materials[i].name, i);
         for (std::size_t i = 0; i < uses_.size(); ++i) {
             const auto it = index.find(uses_[i].name);
             object_description& d = out_.objects[i];
             if (it == index.end())
-                fail(uses_[i].where, "unknown material " + quote(uses_[i].name) + " for " + d.kind +
-                                         " " + quote(d.name) + " (no material block has that name)");
+                fail(uses_[i].where, "unknown material " + quote(uses_[i].name) + " for " +
+                                         d.kind + " " + quote(d.name) +
+                                         " (no material block has that name)");
             d.material = it->second;
         }
     }
