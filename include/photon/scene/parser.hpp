@@ -159,7 +159,6 @@ private:
         if (!std::isfinite(r.value)) fail(at(t), "expected a finite number" + after);
         return {r.value, t};
     }
-    double number(const scene_token& attr) { return take_number(attr, 1).first; }
     /// One of `count` numbers that must be > 0 (radius, worlddim, scale).
     double positive(const scene_token& attr, int count) {
         const auto [value, t] = take_number(attr, count);
