@@ -122,8 +122,13 @@ int main(int argc, char** argv) {
     CLI::App app{"Shoots caustic and global photons through a scene (the photon pass of the "
                  "photon-mapping assignment) and writes photon files and pictures."};
     app.add_option("scene", how.scene, "scene file (e.g. scenes/airball.txt)")->required();
-    app.add_option("--caustic", how.caustic, "caustic photons to store")->capture_default_str();
-    app.add_option("--global", how.global, "global photons to store")->capture_default_str();
+    constexpr std::size_t most_photons = 1'000'000'000; // 80 GB of photons: surely a typo
+    app.add_option("--caustic", how.caustic, "caustic photons to store")
+        ->check(CLI::Range(std::size_t(0), most_photons))
+        ->capture_default_str();
+    app.add_option("--global", how.global, "global photons to store")
+        ->check(CLI::Range(std::size_t(0), most_photons))
+        ->capture_default_str();
     app.add_option("--policy", how.policy, "policy bundle: spec (the assignment) or physical")
         ->check(CLI::IsMember({"spec", "physical"}))
         ->capture_default_str();

@@ -119,3 +119,38 @@ TEST_CASE("a picture draws photons where the camera sees them", "[picture]") {
     CHECK(pixel(0, 0) == dvec3(0, 255, 0));
     CHECK(pixel(1, 1) == dvec3(0, 0, 0));
 }
+
+TEST_CASE("output_files replaces earlier files, and refuses a folder in the way before moving any", "[io]") {
+    const auto dir = fresh_dir("replace");
+    {
+        std::ofstream(dir / "a.txt") << "old a\n";
+        std::ofstream(dir / "b.txt") << "old b\n";
+    }
+    {
+        photon::output_files files;
+        files.write(dir / "a.txt", "new a\n");
+        files.write(dir / "b.txt", "new b\n");
+        files.commit();
+    }
+    std::string line;
+    std::ifstream(dir / "a.txt") >> line;
+    CHECK(line == "new");
+    CHECK_FALSE(std::filesystem::exists(dir / "a.txt.previous"));
+
+    std::filesystem::create_directories(dir / "c.txt");
+    photon::output_files files;
+    files.write(dir / "a.txt", "newer a\n");
+    files.write(dir / "c.txt", "c\n"); // the temporary c.txt.partial is fine; c.txt is a folder
+    CHECK_THROWS_WITH(files.commit(), Catch::Contains("something other than a file is in the way"));
+    files.discard();
+    std::string content;
+    std::getline(std::ifstream(dir / "a.txt"), content);
+    CHECK(content == "new a"); // untouched
+    std::size_t entries = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        (void)e;
+        ++entries;
+    }
+    CHECK(entries == 3); // a.txt, b.txt, the c.txt folder: no temporaries left
+    std::filesystem::remove_all(dir);
+}

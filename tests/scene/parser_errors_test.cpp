@@ -207,6 +207,11 @@ TEST_CASE("camera values are checked at their tokens", "[parser][errors]") {
                 "expected a number > 0 after 'worlddim', got '-8'");
     check_error("camera c { viewpoint 4 3 }", 1, 26,
                 "expected 3 numbers after 'viewpoint', got '}'");
+    // The eye must look at the image plane z = 0 from z > 0; the error is at the z value.
+    check_error("camera c { viewpoint 4 3 0 }", 1, 26,
+                "expected a viewpoint in front of the image plane (z > 0) after 'viewpoint', got '4 3 0'");
+    check_error("camera c {\n viewpoint 4 3 -6 }", 2, 16,
+                "expected a viewpoint in front of the image plane (z > 0) after 'viewpoint', got '4 3 -6'");
 }
 
 TEST_CASE("a transmissive material needs an ior > 0", "[parser][errors]") {

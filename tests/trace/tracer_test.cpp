@@ -5,6 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <map>
+#include <string>
+
 using photon::dvec3;
 using scene_t = photon::scene<photon::sphere, photon::plane>;
 
@@ -183,4 +186,19 @@ TEST_CASE("the spec run draws from one srand(seed) sequence: emission, then the 
     }
     REQUIRE(replayed.size() == 20);
     CHECK(std::equal(replayed.begin(), replayed.end(), r.photons.begin()));
+}
+
+TEST_CASE("airball: global photons stick only on the green wall and the floor", "[tracer][airball]") {
+    // Kd + Ks = 1 on the red, blue and glass spheres and the yellow wall: the roulette never
+    // stops a photon there. The green wall and the floor have Kd = Ks = 0.
+    const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/airball.txt"));
+    photon::photon_tracer<scene_t> tracer(scene, {.seed = 1});
+    const auto r = tracer.shoot_global(20000);
+    REQUIRE(r.stats.stored == 20000);
+    std::map<std::string, std::size_t> per_surface;
+    for (const auto& p : r.photons) ++per_surface[scene.surfaces()[p.surface()].name];
+    CHECK(per_surface.size() == 2);
+    CHECK(per_surface["leftwall"] + per_surface["floor"] == 20000);
+    CHECK(per_surface["leftwall"] > 0);
+    CHECK(per_surface["floor"] > 0);
 }

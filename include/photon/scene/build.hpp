@@ -10,6 +10,7 @@
 #include <photon/scene/sphere.hpp>
 
 #include <concepts>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -66,8 +67,9 @@ bool load_object(Scene& out, const object_description& d, std::tuple<S...>*) {
 }
 } // namespace detail
 
-/// Builds a Scene (a `scene<Shapes...>`) from a description. Throws `parse_error` at the object's
-/// block when the scene type has no primitive kind for it.
+/// Builds a Scene (a `scene<Shapes...>`) from a description; the file's first camera is the
+/// scene's view. Throws `parse_error` at the object's block when the scene type has no primitive
+/// kind for it.
 template <class Scene>
 [[nodiscard]] Scene make_scene(const scene_description& description) {
     Scene out;

@@ -290,7 +290,14 @@ private:
                 c.world_width = positive(*attr, 2);
                 c.world_height = positive(*attr, 2);
             } else if (a == "viewpoint") {
+                const std::size_t from = next_;
                 c.viewpoint = triple(*attr);
+                // The eye looks toward -z through the image plane z = 0 (camera.hpp): an eye on or
+                // behind that plane sees nothing of it.
+                if (!(c.viewpoint.z > 0.0))
+                    fail(at(&lexed_.tokens[from + 2]),
+                         "expected a viewpoint in front of the image plane (z > 0) after "
+                         "'viewpoint', got " + quote(spelled(from)));
             } else {
                 unknown_attribute(b, *attr, "pixeldim, worlddim, viewpoint or '}'");
             }

@@ -1,0 +1,5 @@
+if(TARGET photon-shoot)
+  photon_add_test(test_examples shoot_test.cpp)
+  target_compile_definitions(test_examples PRIVATE PHOTON_SHOOT="$<TARGET_FILE:photon-shoot>")
+  add_dependencies(test_examples photon-shoot)
+endif()
