@@ -1,4 +1,5 @@
-// Photon files, all-or-nothing output, and pictures through the camera.
+// Photon files, all-or-nothing output, and pictures through the camera (the camera itself:
+// tests/scene/camera_test.cpp).
 #include <photon/io/output_files.hpp>
 #include <photon/io/photon_file.hpp>
 #include <photon/io/picture.hpp>
@@ -78,24 +79,6 @@ TEST_CASE("output_files writes all files or none", "[io]") {
     std::getline(in, line);
     CHECK(line == "one");
     std::filesystem::remove_all(dir);
-}
-
-TEST_CASE("the camera projects each pixel's point back to its own pixel", "[camera]") {
-    const photon::camera view; // airball's: 640x480 over 8x6, eye (4, 3, 6)
-    for (int i : {0, 1, 320, 639})
-        for (int j : {0, 240, 479}) {
-            const auto at = view.project(view.pixel_point(i, j));
-            REQUIRE(at);
-            CHECK(at->column == Approx(double(i)));
-            CHECK(at->row == Approx(double(479 - j))); // row j = H-1 is the top row
-        }
-    // A point further back on the eye's line through a pixel lands on the same pixel.
-    const dvec3 eye = view.viewpoint, pixel = view.pixel_point(100, 50);
-    const auto far = view.project(eye + 3.0 * (pixel - eye));
-    REQUIRE(far);
-    CHECK(far->column == Approx(100.0));
-    CHECK(far->row == Approx(429.0));
-    CHECK_FALSE(view.project({4, 3, 7})); // behind the eye
 }
 
 TEST_CASE("a picture draws photons where the camera sees them", "[picture]") {

@@ -28,15 +28,25 @@ template <std::floating_point T>
     return T(1) - eta * eta * (T(1) - cos_theta_i * cos_theta_i);
 }
 
-/// Snell's law: `eta (u + cos_theta_i n) - cos_theta_t n` with cos_theta_i = -u.n. The
-/// tangential part of u scaled by eta, the normal part set so the result is unit.
+namespace detail {
+/// `eta (u + middle cos_theta_i n) - cos_theta_t n`, normalised; nullopt on TIR. middle = +1 is
+/// Snell's law, -1 the assignment's photon formula.
 template <std::floating_point T>
-[[nodiscard]] std::optional<vec3<T>> refract_snell(const vec3<T>& u, const vec3<T>& n, T eta) noexcept {
+[[nodiscard]] std::optional<vec3<T>> refract_with_middle_sign(const vec3<T>& u, const vec3<T>& n, T eta,
+                                                              T middle) noexcept {
     const T cos_theta_i = std::fmin(T(1), -glm::dot(u, n));
     const T radicand = cos2_transmitted(cos_theta_i, eta);
     if (radicand < T(0)) return std::nullopt; // total internal reflection
     const T cos_theta_t = std::sqrt(radicand);
-    return glm::normalize(eta * (u + cos_theta_i * n) - cos_theta_t * n);
+    return glm::normalize(eta * (u + middle * cos_theta_i * n) - cos_theta_t * n);
+}
+} // namespace detail
+
+/// Snell's law: `eta (u + cos_theta_i n) - cos_theta_t n` with cos_theta_i = -u.n. The
+/// tangential part of u scaled by eta, the normal part set so the result is unit.
+template <std::floating_point T>
+[[nodiscard]] std::optional<vec3<T>> refract_snell(const vec3<T>& u, const vec3<T>& n, T eta) noexcept {
+    return detail::refract_with_middle_sign(u, n, eta, T(1));
 }
 
 /// The assignment's photon refraction: the same as Snell's but with the sign of the middle term
@@ -45,11 +55,7 @@ template <std::floating_point T>
 /// toward the normal even when eta = 1. TIR happens exactly where Snell's does.
 template <std::floating_point T>
 [[nodiscard]] std::optional<vec3<T>> refract_spec(const vec3<T>& u, const vec3<T>& n, T eta) noexcept {
-    const T cos_theta_i = std::fmin(T(1), -glm::dot(u, n));
-    const T radicand = cos2_transmitted(cos_theta_i, eta);
-    if (radicand < T(0)) return std::nullopt; // total internal reflection
-    const T cos_theta_t = std::sqrt(radicand);
-    return glm::normalize(eta * (u - cos_theta_i * n) - cos_theta_t * n);
+    return detail::refract_with_middle_sign(u, n, eta, T(-1));
 }
 
 /// Unpolarised Fresnel reflectance for a dielectric (exact form, pbrt-v4's FrDielectric):
