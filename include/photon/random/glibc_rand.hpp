@@ -5,7 +5,15 @@
 /// give the same numbers on every platform as `srand(seed); rand()` gives on glibc.
 /// `spec_rand` is the spec's RNG policy over it: `uniform() = rand() / RAND_MAX`, both ends
 /// reachable, as the assignment's `genrand` divides.
+///
+/// Keyed streams (`spec_rand::keyed`, used by parallel runs): the same generator and the same
+/// `rand() / RAND_MAX`, but each photon's 34-word state is filled by SplitMix64 from the hash of
+/// (seed, light, photon index) instead of by `srand`. Not `srand(hash)`: a 32-bit seed would give
+/// millions of photons thousands of shared streams (the birthday bound), and `srand`'s 310 discarded
+/// outputs would cost more than tracing the photon. A keyed run is therefore a different sample
+/// from the one `srand(seed)` sequence, with the same distribution.
 #include <photon/random/concepts.hpp>
+#include <photon/random/keys.hpp>
 
 #include <array>
 #include <cstdint>
@@ -40,10 +48,27 @@ public:
         for (int i = 0; i < 310; ++i) step();
     }
 
+    /// A generator on glibc's recurrence whose state is SplitMix64's output from `key`: the
+    /// stream of one photon in a keyed run (in general not a state any `srand` seed reaches).
+    [[nodiscard]] static constexpr glibc_rand from_key(std::uint64_t key) noexcept {
+        glibc_rand g(unseeded{});
+        std::uint64_t s = key;
+        for (unsigned i = 0; i < 34; i += 2) {
+            s += 0x9e3779b97f4a7c15ULL; // SplitMix64's increment
+            const std::uint64_t z = mix64(s);
+            g.state_[i] = static_cast<std::uint32_t>(z);
+            g.state_[i + 1] = static_cast<std::uint32_t>(z >> 32);
+        }
+        return g;
+    }
+
     /// The next `rand()` value, in [0, RAND_MAX].
     constexpr std::int32_t operator()() noexcept { return static_cast<std::int32_t>(step() >> 1); }
 
 private:
+    struct unseeded {};
+    explicit constexpr glibc_rand(unseeded) noexcept {}
+
     // A ring of the last 34 words: x[i] = x[i-31] + x[i-3]; with the ring index k = i mod 34,
     // x[i-31] sits at k+3 and x[i-3] at k+31 (mod 34).
     constexpr std::uint32_t step() noexcept {
@@ -60,8 +85,18 @@ private:
 /// The spec RNG policy: `uniform() = rand() / RAND_MAX` over glibc's sequence.
 class spec_rand {
 public:
+    /// The assignment draws every number of a run from one `srand(seed)` sequence; the tracer
+    /// keeps that on one thread unless keyed streams are asked for (see tracer.hpp).
+    static constexpr bool single_sequence = true;
+
     explicit constexpr spec_rand(std::uint64_t seed = 1) noexcept
         : rand_(static_cast<std::uint32_t>(seed)) {}
+
+    /// The keyed stream of photon `index` of light `light` (see the file comment).
+    [[nodiscard]] static constexpr spec_rand keyed(std::uint64_t seed, std::uint32_t light,
+                                                   std::uint64_t index) noexcept {
+        return spec_rand(glibc_rand::from_key(stream_key(seed, light, index)));
+    }
 
     /// A double in [0, 1], both ends included.
     constexpr double uniform() noexcept {
@@ -72,9 +107,10 @@ public:
     constexpr std::int32_t rand() noexcept { return rand_(); }
 
 private:
+    explicit constexpr spec_rand(const glibc_rand& r) noexcept : rand_(r) {}
     glibc_rand rand_;
 };
 
-static_assert(uniform_random_source<spec_rand>);
+static_assert(keyed_random_source<spec_rand>);
 
 } // namespace photon

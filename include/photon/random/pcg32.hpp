@@ -4,17 +4,11 @@
 /// the physical bundle's RNG. `keyed(seed, light, index)` picks the generator's stream from a hash
 /// of the key, so every photon owns an independent sequence.
 #include <photon/random/concepts.hpp>
+#include <photon/random/keys.hpp>
 
 #include <cstdint>
 
 namespace photon {
-
-/// SplitMix64's finaliser: a bijective 64-bit mix (Steele, Lea and Flood 2014).
-[[nodiscard]] constexpr std::uint64_t mix64(std::uint64_t z) noexcept {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
 
 /// PCG32 with a selectable stream.
 class pcg32 {
@@ -30,7 +24,7 @@ public:
     /// The generator of photon `index` of light `light` for the run's `seed`.
     [[nodiscard]] static constexpr pcg32 keyed(std::uint64_t seed, std::uint32_t light,
                                                std::uint64_t index) noexcept {
-        const std::uint64_t key = mix64(seed ^ mix64((std::uint64_t(light) << 40) ^ mix64(index)));
+        const std::uint64_t key = stream_key(seed, light, index);
         return pcg32(mix64(key), key);
     }
 

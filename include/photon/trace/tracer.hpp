@@ -10,13 +10,34 @@
 ///   Kd <= r < Kd + Ks mirror bounce, otherwise it sticks. Global photons never transmit.
 /// Both discard a photon that escapes the scene or passes `max_bounce` bounces. No stored photon
 /// has a NaN or infinite coordinate, and no scene can make `shoot()` loop forever.
+///
+/// Random streams and threads (`tracer_options::streams`, `threads`):
+/// - sequential: one generator, seeded once with `seed`, drawn in emission order, caustic pass
+///   first: the assignment's single `srand(seed)` sequence. Inherently serial: it runs on one
+///   thread whatever `threads` says.
+/// - keyed: photon i of light k draws only from `Rng::keyed(seed, k, i)` (the global pass sets
+///   the top bit of i), so its path does not depend on the thread that traces it. Photons are traced
+///   in batches of consecutive indices on `threads` threads, the outcomes are kept in index order,
+///   and a light's share is the first N stored photons by index; the ones traced past the N-th are
+///   dropped. The stored photons, their order, their bits and every count in `pass_stats` are the
+///   same for any thread count (1 included) and any batch size.
+/// - automatic (the default): sequential when the RNG is a single-sequence one (`spec_rand`) and
+///   the run has one thread; keyed otherwise. So the spec bundle reproduces `srand(seed)` on one
+///   thread and, on several, gives a keyed sample (glibc's generator, states from the key; see
+///   glibc_rand.hpp) that is identical for every thread count >= 2 but not equal to the 1-thread
+///   one. Ask for `keyed` explicitly to get that same keyed sample on one thread. The physical
+///   bundle (pcg32) is keyed in every case. `pass_stats::streams` says which mode ran.
+/// The give-up bounds count emitted photons by index in both modes, so they hold as before.
 #include <photon/math/optics.hpp>
 #include <photon/scene/scene.hpp>
 #include <photon/trace/bundles.hpp>
+#include <photon/trace/parallel.hpp>
 #include <photon/trace/photon.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -48,6 +69,31 @@ enum class path_end : std::uint8_t {
     non_finite,       ///< its hit point was not finite (never stored; never seen in practice)
 };
 
+/// Where a photon's random numbers come from (see the file comment).
+enum class stream_mode : std::uint8_t {
+    automatic,  ///< sequential for a single-sequence RNG on one thread, keyed otherwise
+    sequential, ///< one generator seeded once, photons in emission order, one thread
+    keyed,      ///< one stream per (seed, light, photon index), any number of threads
+};
+
+/// "sequential", "keyed" or "automatic".
+[[nodiscard]] inline const char* to_string(stream_mode m) noexcept {
+    switch (m) {
+    case stream_mode::sequential: return "sequential";
+    case stream_mode::keyed: return "keyed";
+    case stream_mode::automatic: break;
+    }
+    return "automatic";
+}
+
+/// How far a pass has got; given to `tracer_options::progress`.
+struct progress_report {
+    photon_kind kind = photon_kind::caustic;
+    std::size_t stored = 0;    ///< photons of this pass stored so far
+    std::size_t requested = 0; ///< photons this pass stores when done
+    std::uint64_t emitted = 0; ///< photons of this pass emitted so far
+};
+
 /// Tracer settings.
 struct tracer_options {
     std::uint64_t seed = 1; ///< spec: the `srand` seed (glibc's default is 1)
@@ -56,6 +102,15 @@ struct tracer_options {
     std::uint64_t give_up_after = 1'000'000;
     /// Give up a light's share when it emitted this many times its share.
     std::uint64_t max_emitted_per_photon = 10'000;
+    /// Threads to trace on (keyed streams only); 0: every hardware thread.
+    unsigned threads = 1;
+    /// Which random streams to use; see the file comment.
+    stream_mode streams = stream_mode::automatic;
+    /// Photons traced per batch in a keyed run; 0: chosen from the pass's storage rate. It changes
+    /// only speed and memory, never the photons.
+    std::size_t batch = 0;
+    /// Called on the calling thread every few thousand photons (may be empty).
+    std::function<void(const progress_report&)> progress{};
 };
 
 /// How many photons of each kind to store.
@@ -76,6 +131,8 @@ struct pass_stats {
     std::uint64_t non_finite = 0;
     bool skipped = false; ///< the pass did not run (see `note`)
     bool gave_up = false; ///< emission stopped before `requested` were stored (see `note`)
+    stream_mode streams = stream_mode::sequential; ///< the random streams the pass used
+    unsigned threads = 1;                          ///< the threads it ran on
     std::string note;     ///< why, in a sentence; empty when all went as asked
 
     /// Photons emitted and not stored.
@@ -123,7 +180,7 @@ public:
     explicit photon_tracer(const Scene& scene, tracer_options options = {})
         : scene_(&scene), options_(options), rng_(options.seed) {}
 
-    /// Both passes, caustic first, from one random sequence (the spec's single `srand`).
+    /// Both passes, caustic first (in sequential mode from one random sequence: the spec's `srand`).
     [[nodiscard]] shoot_result<storage_type> shoot(const shoot_request& request = {}) {
         shoot_result<storage_type> out;
         out.caustic = shoot_caustic(request.caustic);
@@ -196,7 +253,21 @@ public:
         }
     }
 
-    /// The tracer's own random sequence (shoot draws from it).
+    /// The stream mode `shoot` runs with under these options (never `automatic`).
+    [[nodiscard]] stream_mode streams() const noexcept {
+        if constexpr (!keyed_random_source<rng_type>) {
+            return stream_mode::sequential;
+        } else {
+            if (options_.streams != stream_mode::automatic) return options_.streams;
+            return single_sequence_rng && thread_count() == 1 ? stream_mode::sequential : stream_mode::keyed;
+        }
+    }
+    /// The threads a keyed pass runs on.
+    [[nodiscard]] unsigned thread_count() const noexcept {
+        return options_.threads == 0 ? hardware_threads() : options_.threads;
+    }
+
+    /// The tracer's own random sequence (a sequential `shoot` draws from it).
     [[nodiscard]] rng_type& rng() noexcept { return rng_; }
     [[nodiscard]] const tracer_options& options() const noexcept { return options_; }
     /// The policy objects, to set their parameters (e.g. `refraction().n_outside`).
@@ -214,11 +285,15 @@ private:
         return path_end::stored;
     }
 
+    static constexpr bool single_sequence_rng = requires { requires rng_type::single_sequence; };
+
     pass_result<storage_type> run_pass(photon_kind kind, std::size_t n) {
         pass_result<storage_type> out;
         pass_stats& stats = out.stats;
         stats.kind = kind;
         stats.requested = n;
+        stats.streams = streams();
+        stats.threads = stats.streams == stream_mode::keyed ? thread_count() : 1;
         const auto& lights = scene_->lights();
         if (n == 0) return out;
         if (lights.empty()) {
@@ -235,20 +310,14 @@ private:
             batch.clear();
             batch.reserve(share);
             std::uint64_t emitted = 0;
-            const std::uint64_t cap = options_.max_emitted_per_photon * std::max<std::uint64_t>(share, 1);
-            while (batch.size() < share) {
-                if ((emitted >= options_.give_up_after && batch.empty()) || emitted >= cap) {
-                    stats.gave_up = true;
-                    stats.note = "light '" + source.name + "' stored " + std::to_string(batch.size()) +
-                                 " of " + std::to_string(share) + " photons in " +
-                                 std::to_string(emitted) + " emitted; emission stopped";
-                    break;
-                }
-                ++emitted;
-                photon_t p(source.location, directions_.emit(rng_), flux_.emitted_power(source));
-                const path_end end = kind == photon_kind::caustic ? caustic(p, rng_) : global(p, rng_);
-                count(stats, end);
-                if (end == path_end::stored) batch.push_back(p);
+            if constexpr (keyed_random_source<rng_type>) {
+                if (stats.streams == stream_mode::keyed)
+                    emitted = emit_keyed(kind, static_cast<std::uint32_t>(k), share, stats, batch,
+                                         out.photons.size());
+                else
+                    emitted = emit_sequential(kind, source, share, stats, batch, out.photons.size());
+            } else {
+                emitted = emit_sequential(kind, source, share, stats, batch, out.photons.size());
             }
             stats.emitted += emitted;
             for (photon_t& p : batch) {
@@ -258,6 +327,104 @@ private:
         }
         stats.stored = out.photons.size();
         return out;
+    }
+
+    /// True (and a note in stats) when a light that emitted `emitted` photons, `stored` of which
+    /// stuck, must stop before emitting the next.
+    bool give_up(pass_stats& stats, const light& source, std::size_t share, std::size_t stored,
+                 std::uint64_t emitted) const {
+        const std::uint64_t cap = options_.max_emitted_per_photon * std::max<std::uint64_t>(share, 1);
+        if (!((emitted >= options_.give_up_after && stored == 0) || emitted >= cap)) return false;
+        stats.gave_up = true;
+        stats.note = "light '" + source.name + "' stored " + std::to_string(stored) + " of " +
+                     std::to_string(share) + " photons in " + std::to_string(emitted) +
+                     " emitted; emission stopped";
+        return true;
+    }
+
+    void report(photon_kind kind, const pass_stats& stats, std::size_t stored, std::uint64_t emitted) const {
+        if (options_.progress) options_.progress({kind, stored, stats.requested, stats.emitted + emitted});
+    }
+
+    /// The assignment's loop: one generator, photons in emission order. Returns photons emitted.
+    std::uint64_t emit_sequential(photon_kind kind, const light& source, std::size_t share, pass_stats& stats,
+                                  std::vector<photon_t>& batch, std::size_t stored_before) {
+        std::uint64_t emitted = 0;
+        constexpr std::uint64_t report_every = 1u << 15;
+        while (batch.size() < share) {
+            if (give_up(stats, source, share, batch.size(), emitted)) break;
+            ++emitted;
+            photon_t p(source.location, directions_.emit(rng_), flux_.emitted_power(source));
+            const path_end end = kind == photon_kind::caustic ? caustic(p, rng_) : global(p, rng_);
+            count(stats, end);
+            if (end == path_end::stored) batch.push_back(p);
+            if (emitted % report_every == 0) report(kind, stats, stored_before + batch.size(), emitted);
+        }
+        return emitted;
+    }
+
+    /// One traced photon of a keyed batch.
+    struct traced {
+        photon_t photon;
+        path_end end;
+    };
+
+    /// Keyed emission for light k: batches of consecutive indices traced in parallel, then taken
+    /// in index order exactly as the sequential loop would take them. Returns photons emitted.
+    std::uint64_t emit_keyed(photon_kind kind, std::uint32_t k, std::size_t share, pass_stats& stats,
+                             std::vector<photon_t>& batch, std::size_t stored_before) const
+        requires keyed_random_source<rng_type>
+    {
+        const light& source = scene_->lights()[k];
+        const unsigned threads = stats.threads;
+        const std::uint64_t pass_bit = kind == photon_kind::global ? (std::uint64_t(1) << 63) : 0;
+        const std::uint64_t cap = options_.max_emitted_per_photon * std::max<std::uint64_t>(share, 1);
+        constexpr std::size_t chunk = 256;                  // indices a thread takes at a time
+        constexpr std::size_t largest_batch = std::size_t(1) << 17; // ~11 MB of traced photons
+        std::vector<traced> slots;
+        std::uint64_t emitted = 0; // photons taken, in index order; the next index is `emitted`
+        while (batch.size() < share) {
+            if (give_up(stats, source, share, batch.size(), emitted)) break;
+            // How many to trace: what is still needed at the storage rate seen so far, plus 5%.
+            std::uint64_t size = options_.batch;
+            if (size == 0) {
+                const std::uint64_t missing = share - batch.size();
+                const double rate = emitted > 0 && !batch.empty() ? double(batch.size()) / double(emitted) : 0.0;
+                const double wanted = rate > 0.0 ? double(missing) / rate * 1.05 + double(chunk)
+                                                 : double(std::max<std::uint64_t>(missing, 4096));
+                size = static_cast<std::uint64_t>(
+                    std::clamp(wanted, double(chunk * threads), double(largest_batch)));
+            }
+            size = std::min(size, cap - emitted);
+            if (batch.empty() && emitted < options_.give_up_after)
+                size = std::min(size, options_.give_up_after - emitted);
+            slots.resize(static_cast<std::size_t>(size));
+            const std::uint64_t first = emitted;
+            parallel_for(slots.size(), threads, chunk, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t j = begin; j < end; ++j) {
+                    rng_type rng = rng_type::keyed(options_.seed, k, pass_bit | (first + j));
+                    photon_t p(source.location, directions_.emit(rng), flux_.emitted_power(source));
+                    const path_end e = kind == photon_kind::caustic ? caustic(p, rng) : global(p, rng);
+                    slots[j] = {p, e};
+                }
+            });
+            // Take the outcomes in index order, as the sequential loop would; drop what is past
+            // the share's last photon.
+            bool stopped = false;
+            for (const traced& t : slots) {
+                if (batch.size() == share) break;
+                if (give_up(stats, source, share, batch.size(), emitted)) {
+                    stopped = true;
+                    break;
+                }
+                ++emitted;
+                count(stats, t.end);
+                if (t.end == path_end::stored) batch.push_back(t.photon);
+            }
+            if (stopped) break;
+            report(kind, stats, stored_before + batch.size(), emitted);
+        }
+        return emitted;
     }
 
     static void count(pass_stats& stats, path_end end) noexcept {
