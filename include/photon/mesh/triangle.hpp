@@ -1,0 +1,136 @@
+#pragma once
+/// \file
+/// The watertight ray-triangle test of Woop, Benthin and Wald, "Watertight Ray/Triangle
+/// Intersection", JCGT 2(1), 2013.
+///
+/// Conventions: a triangle (v0, v1, v2) faces the side from which its vertices are seen
+/// counter-clockwise; its geometric normal is `normalize(cross(v1 - v0, v2 - v0))`. The test is
+/// two-sided (no back-face culling: a photon leaving a glass mesh hits faces from behind).
+///
+/// Why it is watertight: the ray is moved to the origin and sheared so that it runs along +z; the
+/// three vertices are transformed once each, and each edge function is a 2-D cross product of
+/// two transformed vertices. Two triangles that share an edge compute that edge's function from
+/// the same two transformed vertices, so they agree on its sign: a ray cannot slip between them.
+/// Edge values of exactly 0 count as inside, so a ray through an edge or a vertex hits every
+/// triangle there. Two additions to the paper:
+/// - each edge function is evaluated as (P x Q - Q x P) / 2, which is P x Q when products are
+///   rounded one by one, and stays exactly antisymmetric (`e(P, Q) == -e(Q, P)` bit for bit) when
+///   the compiler fuses `a*b - c*d` into an FMA (-ffp-contract=fast with -march=native); a plain
+///   P x Q would then lose the antisymmetry the argument relies on;
+/// - for float, an edge value of exactly 0 is recomputed in double, where the products are exact
+///   (the paper's fallback); for double there is no wider exact type, and 0 stays "inside".
+#include <photon/math/ray.hpp>
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <optional>
+#include <type_traits>
+
+namespace photon {
+
+/// Three vertices, counter-clockwise seen from the side the normal points to.
+template <std::floating_point T>
+struct basic_triangle {
+    vec3<T> v0, v1, v2;
+
+    /// cross(v1 - v0, v2 - v0): twice the area times the unit geometric normal.
+    [[nodiscard]] constexpr vec3<T> area_vector() const noexcept {
+        return glm::cross(v1 - v0, v2 - v0);
+    }
+};
+
+/// Where a ray meets a triangle: the ray parameter and the barycentric weights of v0, v1, v2
+/// (each in [0, 1], summing to 1 up to rounding).
+template <std::floating_point T>
+struct triangle_hit {
+    T t;
+    std::array<T, 3> barycentric;
+
+    /// The hit point as the weighted vertices: on the triangle, unlike `origin + t * direction`.
+    [[nodiscard]] constexpr vec3<T> point_on(const basic_triangle<T>& tri) const noexcept {
+        return barycentric[0] * tri.v0 + barycentric[1] * tri.v1 + barycentric[2] * tri.v2;
+    }
+};
+
+/// The per-ray part of the watertight test: the axis the ray is most aligned with becomes z, and
+/// the shear that maps the direction onto +z. Build it once per ray, test many triangles.
+template <std::floating_point T>
+class watertight_ray {
+public:
+    /// Precomputes the permutation and shear of `ray` (its direction must not be zero).
+    explicit watertight_ray(const basic_ray<T>& ray) noexcept : origin_(ray.origin()) {
+        const std::array<T, 3> d{ray.direction().x, ray.direction().y, ray.direction().z};
+        const std::array<T, 3> a{std::fabs(d[0]), std::fabs(d[1]), std::fabs(d[2])};
+        kz_ = a[0] > a[1] ? (a[0] > a[2] ? 0 : 2) : (a[1] > a[2] ? 1 : 2);
+        kx_ = (kz_ + 1) % 3;
+        ky_ = (kx_ + 1) % 3;
+        // Swapping x and y when the z direction is negative keeps the winding, hence the sign
+        // of the edge functions, the same for every ray (paper, listing 1).
+        if (d[kz_] < T(0)) std::swap(kx_, ky_);
+        shear_x_ = d[kx_] / d[kz_];
+        shear_y_ = d[ky_] / d[kz_];
+        shear_z_ = T(1) / d[kz_];
+    }
+
+    /// The hit with t_min < t < t_max, if any.
+    [[nodiscard]] std::optional<triangle_hit<T>> intersect(const basic_triangle<T>& tri, T t_min,
+                                                           T t_max) const noexcept {
+        // Vertices relative to the origin, as arrays: GLM's operator[] is a switch.
+        const std::array<T, 3> a = relative(tri.v0), b = relative(tri.v1), c = relative(tri.v2);
+        // Shear and scale the vertices so the ray runs along +z from the origin (paper eq. 4).
+        const T ax = a[kx_] - shear_x_ * a[kz_], ay = a[ky_] - shear_y_ * a[kz_];
+        const T bx = b[kx_] - shear_x_ * b[kz_], by = b[ky_] - shear_y_ * b[kz_];
+        const T cx = c[kx_] - shear_x_ * c[kz_], cy = c[ky_] - shear_y_ * c[kz_];
+        // Scaled barycentrics: U weighs v0 (edge v1 v2), V weighs v1, W weighs v2.
+        T u = edge(cx, cy, bx, by);
+        T v = edge(ax, ay, cx, cy);
+        T w = edge(bx, by, ax, ay);
+        if constexpr (std::is_same_v<T, float>) {
+            if (u == 0.0f || v == 0.0f || w == 0.0f) {
+                u = static_cast<float>(edge<double>(cx, cy, bx, by));
+                v = static_cast<float>(edge<double>(ax, ay, cx, cy));
+                w = static_cast<float>(edge<double>(bx, by, ax, ay));
+            }
+        }
+        // Inside when no edge function has a sign opposite to another (two-sided test).
+        if ((u < T(0) || v < T(0) || w < T(0)) && (u > T(0) || v > T(0) || w > T(0)))
+            return std::nullopt;
+        const T det = u + v + w;
+        if (det == T(0)) return std::nullopt; // the ray lies in the triangle's plane
+        const T az = shear_z_ * a[kz_], bz = shear_z_ * b[kz_], cz = shear_z_ * c[kz_];
+        const T t = (u * az + v * bz + w * cz) / det;
+        if (!(t > t_min) || !(t < t_max)) return std::nullopt;
+        return triangle_hit<T>{t, {u / det, v / det, w / det}};
+    }
+
+private:
+    [[nodiscard]] std::array<T, 3> relative(const vec3<T>& v) const noexcept {
+        return {v.x - origin_.x, v.y - origin_.y, v.z - origin_.z};
+    }
+
+    /// The 2-D cross product p x q as (p x q - q x p) / 2: equal to p x q when products are
+    /// rounded one by one, and exactly antisymmetric (edge(p, q) == -edge(q, p)) even when the
+    /// compiler fuses one product of each difference into an FMA.
+    template <class U>
+    [[nodiscard]] static U edge(U px, U py, U qx, U qy) noexcept {
+        const U pq = px * qy - py * qx;
+        const U qp = qx * py - qy * px;
+        return U(0.5) * (pq - qp);
+    }
+
+    vec3<T> origin_;
+    std::size_t kx_ = 0, ky_ = 1, kz_ = 2;
+    T shear_x_ = 0, shear_y_ = 0, shear_z_ = 1;
+};
+
+/// One ray against one triangle (builds the per-ray part each call; for many triangles build a
+/// `watertight_ray` once).
+template <std::floating_point T>
+[[nodiscard]] std::optional<triangle_hit<T>> intersect_triangle(const basic_ray<T>& ray,
+                                                       const basic_triangle<T>& tri, T t_min,
+                                                       T t_max) noexcept {
+    return watertight_ray<T>(ray).intersect(tri, t_min, t_max);
+}
+
+} // namespace photon

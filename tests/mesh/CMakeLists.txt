@@ -1,0 +1,18 @@
+# The OpenMesh extension's tests. CGAL's exact kernel is used in one translation unit only
+# (test_cgal_oracle.cpp): each such TU costs ~14 s and 0.8 GB to compile.
+find_package(CGAL CONFIG REQUIRED)
+
+photon_add_test(test_mesh
+  test_triangle.cpp test_bvh.cpp test_watertight.cpp test_io.cpp test_loader.cpp
+  test_cgal_oracle.cpp
+  LIBS photon::openmesh CGAL::CGAL)
+
+# Real meshes from Debian's libcgal-demo, when it is installed (CI installs it); the tests that
+# use them WARN and skip otherwise.
+set(photon_cgal_data /usr/share/doc/libcgal-dev/data.tar.gz)
+set(photon_cgal_meshes ${CMAKE_CURRENT_BINARY_DIR}/cgal-data/data/meshes)
+if(EXISTS ${photon_cgal_data} AND NOT EXISTS ${photon_cgal_meshes}/cactus.off)
+  file(ARCHIVE_EXTRACT INPUT ${photon_cgal_data} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/cgal-data
+       PATTERNS data/meshes/sphere.off data/meshes/cactus.off)
+endif()
+target_compile_definitions(test_mesh PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_cgal_meshes}")
