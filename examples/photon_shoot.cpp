@@ -2,6 +2,9 @@
 // writes DIR/{caustic,global,photons}.txt (one photon a line, `x y z`) and the three pictures
 // DIR/{caustic,global,photons}.png seen from the scene's camera, and prints what happened.
 // Exit status: 0 done, 2 bad scene or argument (nothing written), 1 any other failure.
+// --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
+// on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
+#include <photon/detail/progress.hpp>
 #include <photon/photon.hpp>
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
@@ -15,6 +18,8 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <type_traits>
+#include <unistd.h> // isatty
 
 namespace {
 
@@ -27,6 +32,9 @@ struct settings {
     int max_bounce = 5;
     std::string out = "out";
     bool lenient = false;
+    unsigned threads = photon::hardware_threads();
+    std::string streams = "auto";
+    bool progress = true;
 };
 
 #ifdef PHOTON_SHOOT_WITH_MESH
@@ -66,16 +74,43 @@ void print_stats(const photon::pass_stats& s, double seconds) {
 template <class Bundle>
 int run(const scene_type& scene, const settings& how) {
     using clock = std::chrono::steady_clock;
+    const photon::stream_mode streams = how.streams == "keyed"        ? photon::stream_mode::keyed
+                                        : how.streams == "sequential" ? photon::stream_mode::sequential
+                                                                      : photon::stream_mode::automatic;
+    // The bar goes to stderr only when it is a terminal, and shows only after a second.
+    photon::detail::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
     photon::photon_tracer<scene_type, Bundle> tracer(
-        scene, {.seed = how.seed, .max_bounce = how.max_bounce});
+        scene, {.seed = how.seed,
+                .max_bounce = how.max_bounce,
+                .threads = how.threads,
+                .streams = streams,
+                .progress = [&bar](const photon::progress_report& r) {
+                    bar.update(r.kind == photon::photon_kind::caustic ? "caustic" : "global",
+                               r.requested > 0 ? double(r.stored) / double(r.requested) : 1.0);
+                }});
+    if (tracer.streams() == photon::stream_mode::sequential) {
+        std::printf("random streams: sequential, one srand(%llu) sequence as in the assignment, on 1 thread%s\n",
+                    static_cast<unsigned long long>(how.seed),
+                    tracer.thread_count() > 1 ? " (sequential streams cannot be split; --threads ignored)" : "");
+    } else {
+        std::printf("random streams: keyed by (seed %llu, light, photon index), on %u thread%s: the same "
+                    "photons for any --threads%s\n",
+                    static_cast<unsigned long long>(how.seed), tracer.thread_count(),
+                    tracer.thread_count() == 1 ? "" : "s",
+                    std::is_same_v<typename Bundle::rng, photon::spec_rand>
+                        ? " (not the assignment's single srand sequence: --threads 1 gives that)"
+                        : "");
+    }
 
     auto start = clock::now();
     const auto caustic = tracer.shoot_caustic(how.caustic);
     const double caustic_seconds = std::chrono::duration<double>(clock::now() - start).count();
+    bar.finish();
     print_stats(caustic.stats, caustic_seconds);
     start = clock::now();
     const auto global = tracer.shoot_global(how.global);
     const double global_seconds = std::chrono::duration<double>(clock::now() - start).count();
+    bar.finish();
     print_stats(global.stats, global_seconds);
 
     // Photon files.
@@ -83,13 +118,13 @@ int run(const scene_type& scene, const settings& how) {
     const std::filesystem::path dir(how.out);
     std::filesystem::create_directories(dir);
     photon::output_files files;
-    photon::detail::char_buffer text;
-    photon::format_positions(caustic.photons, text);
+    photon::positions_text text; // formatted once, on the run's threads; photons.txt is both
+    text.append(caustic.photons, tracer.thread_count());
     const std::size_t caustic_bytes = text.size();
-    files.write(dir / "caustic.txt", {text.data(), caustic_bytes});
-    photon::format_positions(global.photons, text);
-    files.write(dir / "global.txt", {text.data() + caustic_bytes, text.size() - caustic_bytes});
-    files.write(dir / "photons.txt", {text.data(), text.size()});
+    files.write(dir / "caustic.txt", text.view().substr(0, caustic_bytes));
+    text.append(global.photons, tracer.thread_count());
+    files.write(dir / "global.txt", text.view(caustic_bytes));
+    files.write(dir / "photons.txt", text.view());
 
     // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
     // both kinds, caustic photons in gold so the focus stands out.
@@ -138,6 +173,16 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--out", how.out, "output folder")->capture_default_str();
     app.add_flag("--lenient", how.lenient, "skip unknown words in the scene with a warning");
+    app.add_option("--threads", how.threads, "threads to trace on (0: all cores); the photons do not depend on it")
+        ->check(CLI::Range(0u, 4096u))
+        ->capture_default_str();
+    app.add_option("--streams", how.streams,
+                   "random streams: auto (spec on 1 thread: one srand sequence; otherwise keyed), "
+                   "sequential (one sequence, 1 thread) or keyed (per photon, any threads)")
+        ->check(CLI::IsMember({"auto", "sequential", "keyed"}))
+        ->capture_default_str();
+    app.add_flag("--no-progress", [&how](std::int64_t) { how.progress = false; },
+                 "no progress bar (it is shown on a terminal only, after a second)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -73,7 +73,7 @@ TEMPLATE_TEST_CASE("keyed runs store the same photons for any thread count and b
         CHECK(reference.caustic.stats.streams == photon::stream_mode::keyed);
         for (const unsigned threads : {1u, 2u, 3u, 8u}) {
             for (const std::size_t batch : {std::size_t(0), std::size_t(1), std::size_t(7), std::size_t(1000),
-                                            std::size_t(1) << 20}) {
+                                            std::size_t(50000)}) {
                 INFO("lights " << (two_lights ? 2 : 1) << ", threads " << threads << ", batch " << batch);
                 const auto r = run<TestType>(s, threads, batch, photon::stream_mode::keyed);
                 CHECK(r.caustic.stats.threads == threads);

@@ -20,8 +20,8 @@ namespace photon {
     return std::max(1u, std::thread::hardware_concurrency());
 }
 
-/// Calls body(begin, end) for consecutive chunks of [0, n) of at most `chunk` indices, on up to
-/// `threads` threads (0: all hardware threads).
+/// Calls body(begin, end) once for each chunk [c * chunk, min(n, (c + 1) * chunk)) of [0, n), on up
+/// to `threads` threads (0: all hardware threads); on one thread, in order.
 template <class Body>
 void parallel_for(std::size_t n, unsigned threads, std::size_t chunk, Body&& body) {
     if (n == 0) return;
@@ -30,7 +30,7 @@ void parallel_for(std::size_t n, unsigned threads, std::size_t chunk, Body&& bod
     const unsigned workers =
         static_cast<unsigned>(std::min<std::size_t>(threads == 0 ? hardware_threads() : threads, chunks));
     if (workers <= 1) {
-        body(std::size_t{0}, n);
+        for (std::size_t c = 0; c < chunks; ++c) body(c * chunk, std::min(n, (c + 1) * chunk));
         return;
     }
     std::atomic<std::size_t> next{0};

@@ -334,7 +334,8 @@ private:
     bool give_up(pass_stats& stats, const light& source, std::size_t share, std::size_t stored,
                  std::uint64_t emitted) const {
         const std::uint64_t cap = options_.max_emitted_per_photon * std::max<std::uint64_t>(share, 1);
-        if (!((emitted >= options_.give_up_after && stored == 0) || emitted >= cap)) return false;
+        if (!((emitted >= options_.give_up_after && stored == 0) || emitted >= cap)) [[likely]]
+            return false;
         stats.gave_up = true;
         stats.note = "light '" + source.name + "' stored " + std::to_string(stored) + " of " +
                      std::to_string(share) + " photons in " + std::to_string(emitted) +
@@ -363,12 +364,6 @@ private:
         return emitted;
     }
 
-    /// One traced photon of a keyed batch.
-    struct traced {
-        photon_t photon;
-        path_end end;
-    };
-
     /// Keyed emission for light k: batches of consecutive indices traced in parallel, then taken
     /// in index order exactly as the sequential loop would take them. Returns photons emitted.
     std::uint64_t emit_keyed(photon_kind kind, std::uint32_t k, std::size_t share, pass_stats& stats,
@@ -379,9 +374,12 @@ private:
         const unsigned threads = stats.threads;
         const std::uint64_t pass_bit = kind == photon_kind::global ? (std::uint64_t(1) << 63) : 0;
         const std::uint64_t cap = options_.max_emitted_per_photon * std::max<std::uint64_t>(share, 1);
-        constexpr std::size_t chunk = 256;                  // indices a thread takes at a time
-        constexpr std::size_t largest_batch = std::size_t(1) << 17; // ~11 MB of traced photons
-        std::vector<traced> slots;
+        constexpr std::size_t chunk = 512;                          // indices a thread takes at a time
+        constexpr std::size_t largest_batch = std::size_t(1) << 18; // 256 KB of outcomes
+        // Outcome of each index of the batch; the photons that stuck, per chunk, in index order
+        // (only those are kept: most caustic photons are discarded).
+        std::vector<path_end> ends;
+        std::vector<std::vector<photon_t>> kept;
         std::uint64_t emitted = 0; // photons taken, in index order; the next index is `emitted`
         while (batch.size() < share) {
             if (give_up(stats, source, share, batch.size(), emitted)) break;
@@ -398,28 +396,35 @@ private:
             size = std::min(size, cap - emitted);
             if (batch.empty() && emitted < options_.give_up_after)
                 size = std::min(size, options_.give_up_after - emitted);
-            slots.resize(static_cast<std::size_t>(size));
+            ends.resize(static_cast<std::size_t>(size));
+            const std::size_t chunks = (ends.size() + chunk - 1) / chunk;
+            if (kept.size() < chunks) kept.resize(chunks);
             const std::uint64_t first = emitted;
-            parallel_for(slots.size(), threads, chunk, [&](std::size_t begin, std::size_t end) {
+            parallel_for(ends.size(), threads, chunk, [&](std::size_t begin, std::size_t end) {
+                std::vector<photon_t>& mine = kept[begin / chunk];
+                mine.clear();
                 for (std::size_t j = begin; j < end; ++j) {
                     rng_type rng = rng_type::keyed(options_.seed, k, pass_bit | (first + j));
                     photon_t p(source.location, directions_.emit(rng), flux_.emitted_power(source));
                     const path_end e = kind == photon_kind::caustic ? caustic(p, rng) : global(p, rng);
-                    slots[j] = {p, e};
+                    ends[j] = e;
+                    if (e == path_end::stored) mine.push_back(p);
                 }
             });
             // Take the outcomes in index order, as the sequential loop would; drop what is past
             // the share's last photon.
             bool stopped = false;
-            for (const traced& t : slots) {
+            std::size_t taken_in_chunk = 0;
+            for (std::size_t j = 0; j < ends.size(); ++j) {
+                if (j % chunk == 0) taken_in_chunk = 0;
                 if (batch.size() == share) break;
                 if (give_up(stats, source, share, batch.size(), emitted)) {
                     stopped = true;
                     break;
                 }
                 ++emitted;
-                count(stats, t.end);
-                if (t.end == path_end::stored) batch.push_back(t.photon);
+                count(stats, ends[j]);
+                if (ends[j] == path_end::stored) batch.push_back(kept[j / chunk][taken_in_chunk++]);
             }
             if (stopped) break;
             report(kind, stats, stored_before + batch.size(), emitted);
