@@ -1,0 +1,158 @@
+#pragma once
+// Shared by the benchmark programs: timing with repeats (median and spread), the airball scene,
+// a scene wrapper that records every ray the tracer casts, and the bare closest-hit loop over the
+// same primitives (the limit the library's closest_hit is compared with).
+#include <photon/photon.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bench {
+
+using scene_t = photon::scene<photon::sphere, photon::plane>;
+using clock = std::chrono::steady_clock;
+
+/// Seconds taken by f().
+template <class F>
+double seconds(F&& f) {
+    const auto start = clock::now();
+    f();
+    return std::chrono::duration<double>(clock::now() - start).count();
+}
+
+/// Repeated timings of one thing.
+struct timing {
+    std::vector<double> runs; ///< seconds, sorted
+    [[nodiscard]] double median() const { return runs[runs.size() / 2]; }
+    [[nodiscard]] double best() const { return runs.front(); }
+    [[nodiscard]] double worst() const { return runs.back(); }
+    /// (worst - best) / median, in percent.
+    [[nodiscard]] double spread_percent() const { return 100.0 * (worst() - best()) / median(); }
+};
+
+/// Times f() `repeats` times.
+template <class F>
+timing time_it(int repeats, F&& f) {
+    timing t;
+    for (int i = 0; i < repeats; ++i) t.runs.push_back(seconds(f));
+    std::sort(t.runs.begin(), t.runs.end());
+    return t;
+}
+
+/// Keeps a value alive so the optimiser cannot drop the work that made it.
+template <class T>
+inline void keep(const T& value) {
+    asm volatile("" : : "g"(&value) : "memory");
+}
+
+inline scene_t load_scene(const std::string& path) {
+    return photon::make_scene<scene_t>(photon::read_scene_file(path));
+}
+
+/// A traceable scene that forwards to another and appends every ray cast to `rays`.
+struct recording_scene {
+    using hit_type = scene_t::hit_type;
+    const scene_t* scene;
+    std::vector<photon::ray_t>* rays;
+
+    [[nodiscard]] std::optional<hit_type> closest_hit(const photon::ray_t& r) const {
+        rays->push_back(r);
+        return scene->closest_hit(r);
+    }
+    [[nodiscard]] const photon::material& material_at(const hit_type& h) const noexcept {
+        return scene->material_at(h);
+    }
+    [[nodiscard]] const std::vector<photon::light>& lights() const noexcept { return scene->lights(); }
+    [[nodiscard]] bool has_transmissive() const noexcept { return scene->has_transmissive(); }
+};
+
+/// The closest hit over a scene's spheres and planes written as one plain loop: the same robust
+/// quadratic and plane test as the library's shapes, but the point and normal are computed once,
+/// for the winner only, and nothing is wrapped in std::optional. This is the limit.
+class bare_scene {
+public:
+    struct result {
+        double t;
+        photon::dvec3 point, normal;
+        int surface; ///< -1: no hit
+    };
+
+    explicit bare_scene(const scene_t& s) {
+        s.for_each_object([&](const auto& shape, std::uint32_t surface) {
+            using S = std::decay_t<decltype(shape)>;
+            if constexpr (std::is_same_v<S, photon::sphere>)
+                spheres_.push_back({shape.center, shape.radius * shape.radius, shape.radius, int(surface)});
+            else
+                planes_.push_back({shape.normal, shape.distance, int(surface)});
+        });
+    }
+
+    [[nodiscard]] result closest_hit(const photon::ray_t& ray) const noexcept {
+        const photon::dvec3& o = ray.origin();
+        const photon::dvec3& d = ray.direction();
+        const double a = glm::dot(d, d);
+        double best = std::numeric_limits<double>::infinity();
+        int which = -1;
+        bool sphere_hit = false;
+        for (int i = 0; i < int(spheres_.size()); ++i) {
+            const sphere& s = spheres_[std::size_t(i)];
+            const photon::dvec3 f = o - s.center;
+            const double b = glm::dot(f, d);
+            const photon::dvec3 l = f - (b / a) * d;
+            const double disc = a * (s.r2 - glm::dot(l, l));
+            if (!(disc >= 0.0)) continue;
+            const double c = glm::dot(f, f) - s.r2;
+            const double q = -(b + std::copysign(std::sqrt(disc), b));
+            double t0 = c / q, t1 = q / a;
+            if (t0 > t1) std::swap(t0, t1);
+            const double t = t0 > 0.0 ? t0 : t1;
+            if (t > 0.0 && t < best) {
+                best = t;
+                which = i;
+                sphere_hit = true;
+            }
+        }
+        for (int i = 0; i < int(planes_.size()); ++i) {
+            const plane& p = planes_[std::size_t(i)];
+            const double den = glm::dot(p.normal, d);
+            const double t = (p.distance - glm::dot(p.normal, o)) / den;
+            if (t > 0.0 && t < best) {
+                best = t;
+                which = i;
+                sphere_hit = false;
+            }
+        }
+        if (which < 0) return {best, {}, {}, -1};
+        photon::dvec3 point = o + best * d;
+        if (sphere_hit) {
+            const sphere& s = spheres_[std::size_t(which)];
+            const photon::dvec3 n = (point - s.center) / glm::length(point - s.center);
+            return {best, s.center + s.radius * n, n, s.surface};
+        }
+        const plane& p = planes_[std::size_t(which)];
+        point -= (glm::dot(p.normal, point) - p.distance) * p.normal;
+        return {best, point, p.normal, p.surface};
+    }
+
+private:
+    struct sphere {
+        photon::dvec3 center;
+        double r2, radius;
+        int surface;
+    };
+    struct plane {
+        photon::dvec3 normal;
+        double distance;
+        int surface;
+    };
+    std::vector<sphere> spheres_;
+    std::vector<plane> planes_;
+};
+
+} // namespace bench

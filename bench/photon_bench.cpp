@@ -1,0 +1,260 @@
+// photon-bench: every speed comparison of docs/performance.md, side by side in one run, as ratios.
+//   photon-bench [--scene scenes/airball.txt] [--repeats 5] [--photons 250000] [--tmp DIR]
+// Each figure is the median of the repeats; "spread" is (slowest - fastest) / median.
+// Tables:
+//   1. photons stored per second on the scene, spec and physical bundles, 1 thread and all;
+//   2. ns per ray of scene::closest_hit against a bare loop over the same primitives, on the rays
+//      the spec run casts (recorded);
+//   3. the whole spec run (N caustic + N global, photon files written) against the bare ray
+//      casting of the same rays, one thread (target: at most 1.3x);
+//   4. photon files written and read against raw to_chars + fwrite / fread + from_chars of the
+//      same bytes (target for writing: at most 1.2x).
+#include "bench_support.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct settings {
+    std::string scene = PHOTON_SCENES_DIR "/airball.txt";
+    int repeats = 5;
+    std::size_t photons = 250'000;
+    std::string tmp = "/tmp/photon-bench";
+};
+
+settings parse(int argc, char** argv) {
+    settings s;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const auto value = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "photon-bench: %s needs a value\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--scene") s.scene = value();
+        else if (a == "--repeats") s.repeats = std::max(1, std::atoi(value().c_str()));
+        else if (a == "--photons") s.photons = std::strtoull(value().c_str(), nullptr, 10);
+        else if (a == "--tmp") s.tmp = value();
+        else {
+            std::fprintf(stderr, "usage: photon-bench [--scene FILE] [--repeats N] [--photons N] [--tmp DIR]\n");
+            std::exit(a == "--help" || a == "-h" ? 0 : 2);
+        }
+    }
+    return s;
+}
+
+void rule() { std::printf("%s\n", std::string(96, '-').c_str()); }
+
+void row(const char* what, const bench::timing& t, const std::string& rate, const std::string& ratio) {
+    std::printf("%-44s %9.1f ms %6.1f%%  %-16s %s\n", what, 1e3 * t.median(), t.spread_percent(), rate.c_str(),
+                ratio.c_str());
+}
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+template <class Bundle>
+bench::timing shoot_timing(const bench::scene_t& scene, const settings& how, unsigned threads,
+                           photon::stream_mode streams) {
+    return bench::time_it(how.repeats, [&] {
+        photon::photon_tracer<bench::scene_t, Bundle> tracer(
+            scene, {.seed = 1, .threads = threads, .streams = streams});
+        const auto r = tracer.shoot({how.photons, how.photons});
+        bench::keep(r.caustic.photons.size());
+    });
+}
+
+/// The whole spec run as photon-shoot does it, minus the pictures: shoot, then the three photon
+/// files written all or nothing.
+template <class Bundle>
+void spec_run(const bench::scene_t& scene, const settings& how, unsigned threads, const std::filesystem::path& dir) {
+    photon::photon_tracer<bench::scene_t, Bundle> tracer(scene, {.seed = 1, .threads = threads});
+    const auto r = tracer.shoot({how.photons, how.photons});
+    photon::output_files files;
+    photon::positions_text text;
+    text.append(r.caustic.photons, threads);
+    const std::size_t caustic_bytes = text.size();
+    files.write(dir / "caustic.txt", text.view().substr(0, caustic_bytes));
+    text.append(r.global.photons, threads);
+    files.write(dir / "global.txt", text.view(caustic_bytes));
+    files.write(dir / "photons.txt", text.view());
+    files.commit();
+}
+
+/// Raw baseline: to_chars into one buffer, one fwrite.
+void raw_write(const std::vector<photon::dvec3>& points, const std::filesystem::path& path, std::vector<char>& buf) {
+    buf.resize(points.size() * 3 * 25 + 16);
+    char* p = buf.data();
+    char* const end = buf.data() + buf.size();
+    for (const auto& x : points) {
+        p = std::to_chars(p, end, x.x).ptr;
+        *p++ = ' ';
+        p = std::to_chars(p, end, x.y).ptr;
+        *p++ = ' ';
+        p = std::to_chars(p, end, x.z).ptr;
+        *p++ = '\n';
+    }
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+    std::fwrite(buf.data(), 1, std::size_t(p - buf.data()), f);
+    std::fclose(f);
+}
+
+/// Raw baseline: one fread, from_chars over the bytes.
+std::vector<photon::dvec3> raw_read(const std::filesystem::path& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw std::runtime_error("cannot read " + path.string());
+    std::fseek(f, 0, SEEK_END);
+    const long size = std::ftell(f);
+    std::fseek(f, 0, SEEK_SET);
+    std::vector<char> bytes(std::size_t(size) + 1, '\0');
+    const std::size_t got = std::fread(bytes.data(), 1, std::size_t(size), f);
+    std::fclose(f);
+    std::vector<photon::dvec3> out;
+    out.reserve(got / 40);
+    const char* p = bytes.data();
+    const char* const end = bytes.data() + got;
+    while (p < end) {
+        photon::dvec3 v;
+        for (int k = 0; k < 3; ++k) {
+            p = std::from_chars(p, end, v[k]).ptr;
+            ++p; // the ' ' or '\n'
+        }
+        out.push_back(v);
+    }
+    return out;
+}
+
+std::string read_bytes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const settings how = parse(argc, argv);
+    const bench::scene_t scene = bench::load_scene(how.scene);
+    const unsigned all = photon::hardware_threads();
+    const std::filesystem::path dir = how.tmp;
+    std::filesystem::create_directories(dir);
+    const double stored = 2.0 * double(how.photons);
+
+    std::printf("photon-bench: %s, %zu caustic + %zu global photons, %d repeats, %u hardware threads\n",
+                how.scene.c_str(), how.photons, how.photons, how.repeats, all);
+    std::printf("%-44s %12s %7s  %-16s %s\n", "", "median", "spread", "rate", "ratio");
+
+    // ---- 1. photons stored per second ----------------------------------------------------------
+    rule();
+    std::printf("1. shoot(): photons stored per second\n");
+    using sm = photon::stream_mode;
+    const auto spec_seq = shoot_timing<photon::spec_bundle>(scene, how, 1, sm::sequential);
+    const auto spec_key1 = shoot_timing<photon::spec_bundle>(scene, how, 1, sm::keyed);
+    const auto spec_keyn = shoot_timing<photon::spec_bundle>(scene, how, all, sm::keyed);
+    const auto phys_1 = shoot_timing<photon::physical_bundle>(scene, how, 1, sm::keyed);
+    const auto phys_n = shoot_timing<photon::physical_bundle>(scene, how, all, sm::keyed);
+    const auto per_second = [&](const bench::timing& t) { return fmt("%.2f M/s", stored / t.median() / 1e6); };
+    const std::string n_threads = std::to_string(all) + " threads";
+    row("spec, sequential (one srand), 1 thread", spec_seq, per_second(spec_seq), "1 (reference)");
+    row("spec, keyed, 1 thread", spec_key1, per_second(spec_key1),
+        fmt("%.2fx the sequential time", spec_key1.median() / spec_seq.median()));
+    row(("spec, keyed, " + n_threads).c_str(), spec_keyn, per_second(spec_keyn),
+        fmt("%.2fx faster than keyed 1 thread", spec_key1.median() / spec_keyn.median()) +
+            fmt(", %.2fx than sequential", spec_seq.median() / spec_keyn.median()));
+    row("physical, keyed, 1 thread", phys_1, per_second(phys_1), "1 (reference)");
+    row(("physical, keyed, " + n_threads).c_str(), phys_n, per_second(phys_n),
+        fmt("%.2fx faster than 1 thread", phys_1.median() / phys_n.median()));
+
+    // ---- 2. closest hit: library against the bare loop ------------------------------------------
+    rule();
+    std::vector<photon::ray_t> rays;
+    {
+        const bench::recording_scene recorder{&scene, &rays};
+        photon::photon_tracer<bench::recording_scene, photon::spec_bundle> tracer(recorder, {.seed = 1});
+        const auto r = tracer.shoot({how.photons, how.photons});
+        bench::keep(r.global.photons.size());
+    }
+    const double n_rays = double(rays.size());
+    std::printf("2. closest hit on the %zu rays the spec run casts (recorded), one thread\n", rays.size());
+    const bench::bare_scene bare(scene);
+    std::size_t disagree = 0;
+    for (const auto& r : rays) {
+        const auto a = scene.closest_hit(r);
+        const auto b = bare.closest_hit(r);
+        if ((a ? int(a->surface) : -1) != b.surface || (a && a->point != b.point)) ++disagree;
+    }
+    const auto library_hits = bench::time_it(how.repeats, [&] {
+        double sum = 0.0;
+        for (const auto& r : rays)
+            if (const auto h = scene.closest_hit(r)) sum += h->t + h->point.x + h->normal.y;
+        bench::keep(sum);
+    });
+    const auto bare_hits = bench::time_it(how.repeats, [&] {
+        double sum = 0.0;
+        for (const auto& r : rays)
+            if (const auto h = bare.closest_hit(r); h.surface >= 0) sum += h.t + h.point.x + h.normal.y;
+        bench::keep(sum);
+    });
+    const auto per_ray = [&](const bench::timing& t) { return fmt("%.1f ns/ray", 1e9 * t.median() / n_rays); };
+    row("bare loop over the same primitives (limit)", bare_hits, per_ray(bare_hits), "1 (reference)");
+    row("scene::closest_hit", library_hits, per_ray(library_hits),
+        fmt("%.2fx the bare loop", library_hits.median() / bare_hits.median()) +
+            fmt(" (%.0f rays disagree)", double(disagree)));
+
+    // ---- 3. the whole spec run against bare ray casting -------------------------------------------
+    rule();
+    std::printf("3. the spec run (shoot + 3 photon files written) against casting its rays, one thread\n");
+    const auto run_1 = bench::time_it(how.repeats, [&] { spec_run<photon::spec_bundle>(scene, how, 1, dir); });
+    const auto run_n = bench::time_it(how.repeats, [&] { spec_run<photon::spec_bundle>(scene, how, all, dir); });
+    row("bare ray casting of the same rays", bare_hits, per_ray(bare_hits), "1 (reference)");
+    row("spec run, 1 thread (sequential)", run_1, fmt("%.0f ns/ray", 1e9 * run_1.median() / n_rays),
+        fmt("%.2fx the bare casting (target <= 1.3)", run_1.median() / bare_hits.median()));
+    row(("spec run, " + n_threads + " (keyed)").c_str(), run_n, fmt("%.0f ns/ray", 1e9 * run_n.median() / n_rays),
+        fmt("%.2fx faster than 1 thread", run_1.median() / run_n.median()));
+
+    // ---- 4. photon files ---------------------------------------------------------------------------
+    rule();
+    photon::photon_tracer<bench::scene_t, photon::spec_bundle> tracer(scene, {.seed = 1});
+    const auto caustic = tracer.shoot_caustic(how.photons);
+    std::vector<photon::dvec3> points;
+    for (const auto& p : caustic.photons) points.push_back(p.position());
+    std::printf("4. photon files: %zu caustic photons, written and read back\n", points.size());
+    const auto lib_path = dir / "library.txt", raw_path = dir / "raw.txt";
+    const auto lib_write = bench::time_it(how.repeats, [&] {
+        photon::output_files files;
+        photon::positions_text text;
+        text.append(caustic.photons);
+        files.write(lib_path, text.view());
+        files.commit();
+    });
+    std::vector<char> raw_buffer;
+    const auto raw_w = bench::time_it(how.repeats, [&] { raw_write(points, raw_path, raw_buffer); });
+    const bool same_bytes = read_bytes(lib_path) == read_bytes(raw_path);
+    const double mb = double(std::filesystem::file_size(raw_path)) / 1e6;
+    const auto per_mb = [&](const bench::timing& t) { return fmt("%.0f MB/s", mb / t.median()); };
+    row("raw to_chars + fwrite", raw_w, per_mb(raw_w), "1 (reference)");
+    row("positions_text + output_files", lib_write, per_mb(lib_write),
+        fmt("%.2fx the raw write (target <= 1.2)", lib_write.median() / raw_w.median()) +
+            (same_bytes ? ", same bytes" : ", BYTES DIFFER"));
+    std::vector<photon::dvec3> lib_points, raw_points;
+    const auto raw_r = bench::time_it(how.repeats, [&] { raw_points = raw_read(raw_path); });
+    const auto lib_r = bench::time_it(how.repeats, [&] { lib_points = photon::read_positions(lib_path); });
+    row("raw fread + from_chars", raw_r, per_mb(raw_r), "1 (reference)");
+    row("read_positions (checked, positioned errors)", lib_r, per_mb(lib_r),
+        fmt("%.2fx the raw read", lib_r.median() / raw_r.median()) +
+            (lib_points == points && raw_points == points ? ", round trip exact" : ", ROUND TRIP DIFFERS"));
+    rule();
+    return 0;
+}
