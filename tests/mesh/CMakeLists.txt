@@ -4,7 +4,7 @@ find_package(CGAL CONFIG REQUIRED)
 
 photon_add_test(test_mesh
   test_triangle.cpp test_bvh.cpp test_watertight.cpp test_io.cpp test_loader.cpp
-  test_cgal_oracle.cpp
+  test_cgal_oracle.cpp test_trace.cpp
   LIBS photon::openmesh CGAL::CGAL)
 
 # Real meshes from Debian's libcgal-demo, when it is installed (CI installs it); the tests that
