@@ -7,6 +7,8 @@
 // standard errors at 10,000 photons (the centroid's standard error is rms / sqrt(n) ~ 0.015 scene
 // units; the spreads differ by 25 % or more, their standard error is ~1 %), so the fixed seed
 // is reported but no significance level applies.
+#include "support/tracer_options.hpp"
+
 #include <photon/photon.hpp>
 
 #include <catch2/catch.hpp>
@@ -38,7 +40,7 @@ patch caustic_patch(photon::dvec3 light, double ior) {
     std::uint32_t floor = 0;
     for (std::uint32_t i = 0; i < s.surfaces().size(); ++i)
         if (s.surfaces()[i].name == "floor") floor = i;
-    photon::photon_tracer<scene_t, Bundle> tracer(s, {.seed = seed});
+    photon::photon_tracer<scene_t, Bundle> tracer(s, photon::test::options_with(seed));
     const auto r = tracer.shoot_caustic(photons);
     patch out;
     out.stored = r.photons.size();

@@ -5,6 +5,8 @@
 // direction, a stick stores the photon. The tracer's own `global()` is what is observed.
 #include "support/statistical_plan.hpp"
 
+#include "support/tracer_options.hpp"
+
 #include <photon/photon.hpp>
 
 #include <catch2/catch.hpp>
@@ -27,7 +29,7 @@ outcome_counts roulette(const photon::material& m, std::uint64_t seed) {
     plane_scene s;
     s.add(photon::plane::through({0, 0, 0}, {0, 1, 0}), s.add_material(m), "plane", "plane");
     s.add_light({"l", {0, 1, 0}, {1, 1, 1}});
-    photon::photon_tracer<plane_scene> tracer(s, {.seed = seed});
+    photon::photon_tracer<plane_scene> tracer(s, photon::test::options_with(seed));
     photon::spec_rand rng(seed);
     outcome_counts out;
     for (int i = 0; i < photons; ++i) {
