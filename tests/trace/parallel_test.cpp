@@ -185,3 +185,21 @@ TEST_CASE("progress is reported on the calling thread up to the requested count"
     CHECK(reports.back().emitted == r.stats.emitted);
     for (std::size_t i = 1; i < reports.size(); ++i) CHECK(reports[i].stored >= reports[i - 1].stored);
 }
+
+TEST_CASE("a keyed spec stream is glibc's recurrence over the key's words, made lazily", "[parallel]") {
+    // Eager replay: ring words 3..33 from the key, then x[i] = x[i-3] + x[i-31], output x >> 1.
+    for (const std::uint64_t key : {std::uint64_t(0), std::uint64_t(1), photon::stream_key(7, 2, 12345)}) {
+        INFO("key " << key);
+        std::uint32_t ring[34] = {};
+        for (unsigned m = 3; m < 34; ++m)
+            ring[m] = static_cast<std::uint32_t>(photon::mix64(key + m * 0x9e3779b97f4a7c15ULL));
+        photon::glibc_rand lazy = photon::glibc_rand::from_key(key);
+        int first_mismatch = -1;
+        for (unsigned j = 0; j < 200 && first_mismatch < 0; ++j) {
+            const std::uint32_t x = ring[(j + 3) % 34] + ring[(j + 31) % 34];
+            ring[j % 34] = x;
+            if (lazy() != static_cast<std::int32_t>(x >> 1)) first_mismatch = int(j);
+        }
+        CHECK(first_mismatch == -1);
+    }
+}

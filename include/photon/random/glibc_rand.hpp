@@ -7,8 +7,8 @@
 /// reachable, as the assignment's `genrand` divides.
 ///
 /// Keyed streams (`spec_rand::keyed`, used by parallel runs): the same generator and the same
-/// `rand() / RAND_MAX`, but each photon's 34-word state is filled by SplitMix64 from the hash of
-/// (seed, light, photon index) instead of by `srand`. Not `srand(hash)`: a 32-bit seed would give
+/// `rand() / RAND_MAX`, but each photon's state words come from SplitMix64's mix of the hash of
+/// (seed, light, photon index) instead of from `srand`. Not `srand(hash)`: a 32-bit seed would give
 /// millions of photons thousands of shared streams (the birthday bound), and `srand`'s 310 discarded
 /// outputs would cost more than tracing the photon. A keyed run is therefore a different sample
 /// from the one `srand(seed)` sequence, with the same distribution.
@@ -30,6 +30,7 @@ public:
 
     /// Restarts the sequence, like `srand(seed)`.
     constexpr void seed(std::uint32_t seed) noexcept {
+        lazy_ = 0;
         std::int32_t word = static_cast<std::int32_t>(seed == 0 ? 1u : seed);
         std::array<std::int32_t, 34> r{};
         r[0] = word;
@@ -48,17 +49,15 @@ public:
         for (int i = 0; i < 310; ++i) step();
     }
 
-    /// A generator on glibc's recurrence whose state is SplitMix64's output from `key`: the
-    /// stream of one photon in a keyed run (in general not a state any `srand` seed reaches).
+    /// A generator on glibc's recurrence whose 31 live state words are w(m) = low 32 bits of
+    /// mix64(key + m * 0x9e3779b97f4a7c15), m = 3..33 (ring positions): the stream of one photon in
+    /// a keyed run (in general not a state any `srand` seed reaches). Words 3..30 are first read by
+    /// draws 0..27, so they are made when first needed: a photon that draws 2 numbers pays for 5.
     [[nodiscard]] static constexpr glibc_rand from_key(std::uint64_t key) noexcept {
         glibc_rand g(unseeded{});
-        std::uint64_t s = key;
-        for (unsigned i = 0; i < 34; i += 2) {
-            s += 0x9e3779b97f4a7c15ULL; // SplitMix64's increment
-            const std::uint64_t z = mix64(s);
-            g.state_[i] = static_cast<std::uint32_t>(z);
-            g.state_[i + 1] = static_cast<std::uint32_t>(z >> 32);
-        }
+        g.key_ = key;
+        for (unsigned m = 31; m < 34; ++m) g.state_[m] = key_word(key, m);
+        g.lazy_ = 28;
         return g;
     }
 
@@ -72,14 +71,24 @@ private:
     // A ring of the last 34 words: x[i] = x[i-31] + x[i-3]; with the ring index k = i mod 34,
     // x[i-31] sits at k+3 and x[i-3] at k+31 (mod 34).
     constexpr std::uint32_t step() noexcept {
+        if (lazy_ > 0) [[unlikely]] { // a keyed stream's draws 0..27 first read words 3..30
+            state_[next_ + 3] = key_word(key_, next_ + 3);
+            --lazy_;
+        }
         const std::uint32_t value = state_[(next_ + 3) % 34] + state_[(next_ + 31) % 34];
         state_[next_] = value;
         next_ = (next_ + 1) % 34;
         return value;
     }
 
+    static constexpr std::uint32_t key_word(std::uint64_t key, unsigned m) noexcept {
+        return static_cast<std::uint32_t>(mix64(key + m * 0x9e3779b97f4a7c15ULL));
+    }
+
     std::array<std::uint32_t, 34> state_{};
     unsigned next_ = 0;
+    unsigned lazy_ = 0;     ///< keyed streams: initial words still to make
+    std::uint64_t key_ = 0; ///< keyed streams: the key
 };
 
 /// The spec RNG policy: `uniform() = rand() / RAND_MAX` over glibc's sequence.

@@ -336,11 +336,16 @@ private:
         const std::uint64_t cap = options_.max_emitted_per_photon * std::max<std::uint64_t>(share, 1);
         if (!((emitted >= options_.give_up_after && stored == 0) || emitted >= cap)) [[likely]]
             return false;
+        note_give_up(stats, source, share, stored, emitted);
+        return true;
+    }
+
+    static void note_give_up(pass_stats& stats, const light& source, std::size_t share, std::size_t stored,
+                             std::uint64_t emitted) {
         stats.gave_up = true;
         stats.note = "light '" + source.name + "' stored " + std::to_string(stored) + " of " +
                      std::to_string(share) + " photons in " + std::to_string(emitted) +
                      " emitted; emission stopped";
-        return true;
     }
 
     void report(photon_kind kind, const pass_stats& stats, std::size_t stored, std::uint64_t emitted) const {
