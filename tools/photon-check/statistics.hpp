@@ -1,0 +1,174 @@
+#pragma once
+/// \file
+/// The statistics photon-check decides with, written out so the tool needs nothing beyond the
+/// standard library for them:
+/// - the chi-square survival function, from the regularised upper incomplete gamma function
+///   (power series below a + 1, Lentz's continued fraction above; Numerical Recipes 6.2);
+/// - Pearson's two-sample chi-square test of homogeneity on a 2 x K table of counts, with the
+///   categories whose expected count is under 5 pooled (in order) until every pooled category
+///   reaches 5;
+/// - the large-sample two-sample test of equal means in 2-D (Hotelling's T^2 with unequal
+///   covariances, referred to chi-square with 2 degrees of freedom);
+/// - a two-proportion z statistic, and the Sidak level of one test in a family.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace photon::check {
+
+/// Q(a, x) = Gamma(a, x) / Gamma(a), a > 0, x >= 0; accurate in relative terms for tiny values.
+[[nodiscard]] inline double gamma_q(double a, double x) {
+    if (!(x > 0.0)) return 1.0;
+    const double log_prefix = -x + a * std::log(x) - std::lgamma(a);
+    if (x < a + 1.0) {
+        double term = 1.0 / a, sum = term;
+        for (int n = 1; n < 100000; ++n) {
+            term *= x / (a + n);
+            sum += term;
+            if (std::fabs(term) < std::fabs(sum) * 1e-16) break;
+        }
+        return std::fmax(0.0, 1.0 - sum * std::exp(log_prefix));
+    }
+    constexpr double tiny = 1e-300;
+    double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
+    for (int i = 1; i < 100000; ++i) {
+        const double an = -i * (i - a);
+        b += 2.0;
+        d = an * d + b;
+        if (std::fabs(d) < tiny) d = tiny;
+        c = b + an / c;
+        if (std::fabs(c) < tiny) c = tiny;
+        d = 1.0 / d;
+        const double delta = d * c;
+        h *= delta;
+        if (std::fabs(delta - 1.0) < 1e-15) break;
+    }
+    return std::exp(log_prefix) * h;
+}
+
+/// P(X > x) for X ~ chi-square with `dof` degrees of freedom.
+[[nodiscard]] inline double chi_square_sf(double x, double dof) { return gamma_q(dof / 2.0, x / 2.0); }
+
+/// The level of each of m tests so that the family's is alpha (Sidak).
+[[nodiscard]] inline double sidak(double alpha, std::size_t m) {
+    return m == 0 ? alpha : -std::expm1(std::log1p(-alpha) / double(m));
+}
+
+/// P(Z > z), Z standard normal.
+[[nodiscard]] inline double normal_sf(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }
+
+/// The result of one test.
+struct test_outcome {
+    double statistic = 0.0;
+    double dof = 0.0;
+    double p = 1.0;
+    std::size_t cells = 0; ///< categories after pooling
+};
+
+/// Pearson's chi-square test that two samples of counts over the same K categories come from
+/// one distribution. Categories with expected count < 5 (in either row) are pooled with their
+/// neighbours in order; a last pooled group still under 5 joins the previous one.
+[[nodiscard]] inline test_outcome homogeneity(const std::vector<double>& a, const std::vector<double>& b) {
+    double na = 0.0, nb = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        na += a[k];
+        nb += b[k];
+    }
+    test_outcome out;
+    if (na <= 0.0 || nb <= 0.0) return out;
+    const double n = na + nb;
+    const double min_share = std::fmin(na, nb) / n; // expected = column total * row share
+    std::vector<double> pa, pb;
+    double ca = 0.0, cb = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        ca += a[k];
+        cb += b[k];
+        if ((ca + cb) * min_share >= 5.0) {
+            pa.push_back(ca);
+            pb.push_back(cb);
+            ca = cb = 0.0;
+        }
+    }
+    if (ca + cb > 0.0) {
+        if (pa.empty()) {
+            pa.push_back(ca);
+            pb.push_back(cb);
+        } else {
+            pa.back() += ca;
+            pb.back() += cb;
+        }
+    }
+    out.cells = pa.size();
+    if (pa.size() < 2) return out;
+    for (std::size_t k = 0; k < pa.size(); ++k) {
+        const double column = pa[k] + pb[k];
+        const double ea = column * na / n, eb = column * nb / n;
+        out.statistic += (pa[k] - ea) * (pa[k] - ea) / ea + (pb[k] - eb) * (pb[k] - eb) / eb;
+    }
+    out.dof = double(pa.size() - 1);
+    out.p = chi_square_sf(out.statistic, out.dof);
+    return out;
+}
+
+/// Mean and covariance of 2-D points.
+struct moments_2d {
+    double n = 0.0;
+    double mean[2] = {0.0, 0.0};
+    double cov[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+};
+
+/// Sample mean and (unbiased) covariance.
+[[nodiscard]] inline moments_2d moments(const std::vector<double>& u, const std::vector<double>& v) {
+    moments_2d m;
+    m.n = double(u.size());
+    if (u.empty()) return m;
+    for (std::size_t i = 0; i < u.size(); ++i) {
+        m.mean[0] += u[i];
+        m.mean[1] += v[i];
+    }
+    m.mean[0] /= m.n;
+    m.mean[1] /= m.n;
+    for (std::size_t i = 0; i < u.size(); ++i) {
+        const double d[2] = {u[i] - m.mean[0], v[i] - m.mean[1]};
+        for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c) m.cov[r][c] += d[r] * d[c];
+    }
+    const double denominator = m.n > 1.0 ? m.n - 1.0 : 1.0;
+    for (auto& row : m.cov)
+        for (double& x : row) x /= denominator;
+    return m;
+}
+
+/// Two-sample test of equal 2-D means: T^2 = d' (S_a/n_a + S_b/n_b)^-1 d, chi-square(2) for large
+/// samples (each sample here has hundreds of points at least, and bounded coordinates).
+[[nodiscard]] inline test_outcome equal_means(const moments_2d& a, const moments_2d& b) {
+    test_outcome out;
+    out.dof = 2.0;
+    if (a.n < 2.0 || b.n < 2.0) return out;
+    double s[2][2];
+    for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) s[r][c] = a.cov[r][c] / a.n + b.cov[r][c] / b.n;
+    const double det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+    const double d0 = a.mean[0] - b.mean[0], d1 = a.mean[1] - b.mean[1];
+    if (!(det > 0.0)) {
+        out.statistic = (d0 == 0.0 && d1 == 0.0) ? 0.0 : std::numeric_limits<double>::infinity();
+        out.p = out.statistic == 0.0 ? 1.0 : 0.0;
+        return out;
+    }
+    out.statistic = (d0 * (s[1][1] * d0 - s[0][1] * d1) + d1 * (s[0][0] * d1 - s[1][0] * d0)) / det;
+    out.p = chi_square_sf(out.statistic, 2.0);
+    return out;
+}
+
+/// z statistic of p_a - p_b for two binomial proportions x_a / n_a and x_b / n_b (pooled).
+[[nodiscard]] inline double two_proportion_z(double xa, double na, double xb, double nb) {
+    if (na <= 0.0 || nb <= 0.0) return 0.0;
+    const double p = (xa + xb) / (na + nb);
+    const double se = std::sqrt(p * (1.0 - p) * (1.0 / na + 1.0 / nb));
+    if (!(se > 0.0)) return 0.0;
+    return (xa / na - xb / nb) / se;
+}
+
+} // namespace photon::check
