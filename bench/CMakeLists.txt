@@ -3,3 +3,21 @@
 add_executable(photon-bench photon_bench.cpp)
 target_link_libraries(photon-bench PRIVATE photon::photon photon_warnings)
 target_compile_definitions(photon-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# ---- mesh-bench (the mesh issue): BVH build time, rays per second, BVH against brute force ----------
+# Run by hand: build-dir/bench/mesh-bench (numbers in docs/performance.md, "Meshes").
+if(PHOTON_WITH_OPENMESH)
+  add_executable(mesh-bench mesh_bench.cpp)
+  target_link_libraries(mesh-bench PRIVATE photon::openmesh photon_warnings)
+  set(photon_bench_meshes ${CMAKE_CURRENT_BINARY_DIR}/cgal-data/data/meshes)
+  if(EXISTS /usr/share/doc/libcgal-dev/data.tar.gz AND NOT EXISTS ${photon_bench_meshes}/bunny00.off)
+    file(ARCHIVE_EXTRACT INPUT /usr/share/doc/libcgal-dev/data.tar.gz
+         DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/cgal-data
+         PATTERNS data/meshes/elephant.off data/meshes/pig.stl data/meshes/bunny00.off)
+  endif()
+  target_compile_definitions(mesh-bench PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_bench_meshes}")
+endif()
+
+add_executable(photon-accuracy accuracy.cpp)
+target_link_libraries(photon-accuracy PRIVATE photon::photon photon_warnings)
+target_compile_definitions(photon-accuracy PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
