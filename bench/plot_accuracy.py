@@ -24,7 +24,7 @@ def main():
     src = sys.argv[1] if len(sys.argv) > 1 else "accuracy-results"
     dst = sys.argv[2] if len(sys.argv) > 2 else "docs/images/accuracy.png"
     inter, rng, dens = rows(f"{src}/intersection.csv"), rows(f"{src}/rng.csv"), rows(f"{src}/density.csv")
-    fig, axes = plt.subplots(1, 3, figsize=(16, 5.2))
+    fig, axes = plt.subplots(1, 3, figsize=(16, 6.2))
 
     # 1. intersection: cost against the fraction of rays whose closest surface is wrong.
     ax = axes[0]
@@ -43,7 +43,7 @@ def main():
     ax.set_xlabel("ns per ray (closest hit, airball, one thread)")
     ax.set_ylabel("fraction of rays with the wrong closest surface")
     ax.set_title("Intersection: cost against error\n(exact answer: __float128)")
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
 
     # 2. random numbers: cost of a photon's stream against the chi-square p-value.
     ax = axes[1]
@@ -58,21 +58,21 @@ def main():
     ax.set_xlabel("ns per photon stream (open + 2 draws)")
     ax.set_ylabel("chi-square p-value, (u1, u2) pairs in 64x64 cells")
     ax.set_title("Random numbers: cost against uniformity")
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
 
     # 3. photon count: cost against the error of the caustic density.
     ax = axes[2]
     n = [int(r["photons"]) for r in dens]
     s = [float(r["seconds"]) for r in dens]
     e = [float(r["relative_l2_error"]) for r in dens]
-    ax.loglog(s, e, "o-", color="tab:green")
-    for x, y, k in zip(s, e, n):
-        ax.annotate(f"{k:,}", (x, y), textcoords="offset points", xytext=(5, 5), fontsize=8)
-    ax.loglog([s[0], s[-1]], [e[0], e[0] * (n[0] / n[-1]) ** 0.5], ":", color="gray", label="1/sqrt(N)")
-    ax.set_xlabel("seconds to store N caustic photons (spec, keyed, all threads)")
+    ax.loglog(n, e, "o-", color="tab:green", label="spec bundle, keyed")
+    for x, y, t in zip(n, e, s):
+        ax.annotate(f"{t:.2g} s", (x, y), textcoords="offset points", xytext=(5, 5), fontsize=8)
+    ax.loglog([n[0], n[-1]], [e[0], e[0] * (n[0] / n[-1]) ** 0.5], ":", color="gray", label="1/sqrt(N) from the first point")
+    ax.set_xlabel("caustic photons stored, N (labels: seconds on all threads)")
     ax.set_ylabel("relative L2 error of the floor density (0.1-unit cells)")
     ax.set_title("Photon count: cost against error\n(against a 10^7-photon reference)")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14))
 
     fig.tight_layout()
     fig.savefig(dst, dpi=110)
