@@ -158,5 +158,7 @@ TEST_CASE("companion: uniform-hemisphere directions fail the cosine test", "[con
     report("companion: uniform hemisphere vs cosine, joint", joint);
     CHECK(joint.p_value < companion_p_max());
     // The right test of a uniform hemisphere accepts it: the companion's rejection is the model's.
-    CHECK(h.joint(uniform_hemisphere_cdf).p_value > per_test_alpha());
+    const auto control = h.joint(uniform_hemisphere_cdf);
+    report("control: uniform hemisphere vs its own law, joint", control);
+    CHECK(control.p_value > per_test_alpha());
 }
