@@ -223,9 +223,10 @@ TEMPLATE_TEST_CASE("spheres of radius 1e-6: hits on the surface, through and out
     // A sphere of radius 1e-6 at (0.5, 0.25, 0) hit from 1 unit away. The robust hit point is
     // centre + r n: each coordinate rounds once or twice, so it lies within 8 eps (|c| + r) of the
     // sphere. A Snell refraction into it (ior 1.5), spawned, must meet the far side at the chord
-    // 2 r cos(theta_t), to 1e-3 relative (the spawn margin is eps*65536*|p| ~ 1e-11 |p| in
-    // double, 64 eps |p| in float: far below 1e-3 r for |p| ~ 0.56 only in double;
-    // float's 64 ulps of 0.56 are 4e-6, larger than the sphere, so float only checks the hit).
+    // 2 r cos(theta_t), to 1e-3 relative. Double only: its spawn margin (65536 eps |p| = 8e-12
+    // here) is far below 1e-3 r; float's (64 eps |p| = 4e-6) is larger than the sphere, so a
+    // float photon cannot pass through a sphere this small this far from the origin, and float
+    // checks only the hit.
     using T = TestType;
     const T teps = std::numeric_limits<T>::epsilon();
     const photon::vec3<T> center{T(0.5), T(0.25), T(0)};
@@ -476,8 +477,6 @@ TEST_CASE("a light on a surface", "[extremes][light]") {
         require_finite(r.global.photons);
         CHECK(r.global.photons.size() == 3000);
         // Every stored photon lies on the surface it names (distance to it within 1e-9).
-        const auto spheres = s.objects<photon::sphere>();
-        const auto planes = s.objects<photon::plane>();
         for (const auto* pass : {&r.caustic.photons, &r.global.photons}) {
             for (const auto& p : *pass) {
                 double distance = 1e300;
@@ -494,7 +493,6 @@ TEST_CASE("a light on a surface", "[extremes][light]") {
                 CHECK(distance < 1e-9);
             }
         }
-        (void)spheres, (void)planes;
     }
 }
 
