@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <optional>
 #include <string>
@@ -29,6 +30,7 @@ double seconds(F&& f) {
 /// Repeated timings of one thing.
 struct timing {
     std::vector<double> runs; ///< seconds, sorted
+    double cpu = 0;           ///< median processor seconds, all threads (std::clock)
     [[nodiscard]] double median() const { return runs[runs.size() / 2]; }
     [[nodiscard]] double best() const { return runs.front(); }
     [[nodiscard]] double worst() const { return runs.back(); }
@@ -40,8 +42,15 @@ struct timing {
 template <class F>
 timing time_it(int repeats, F&& f) {
     timing t;
-    for (int i = 0; i < repeats; ++i) t.runs.push_back(seconds(f));
+    std::vector<double> cpu;
+    for (int i = 0; i < repeats; ++i) {
+        const std::clock_t c0 = std::clock();
+        t.runs.push_back(seconds(f));
+        cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
+    }
     std::sort(t.runs.begin(), t.runs.end());
+    std::sort(cpu.begin(), cpu.end());
+    t.cpu = cpu[cpu.size() / 2];
     return t;
 }
 

@@ -1,6 +1,8 @@
 // photon-bench: every speed comparison of docs/performance.md, side by side in one run, as ratios.
 //   photon-bench [--scene scenes/airball.txt] [--repeats 5] [--photons 250000] [--tmp DIR]
-// Each figure is the median of the repeats; "spread" is (slowest - fastest) / median.
+// Each figure is the median of the repeats; "spread" is (slowest - fastest) / median; "cpu" is the
+// median processor time of all threads (std::clock): on a busy machine, wall-clock speed-ups shrink
+// but cpu stays what the work costs.
 // Tables:
 //   1. photons stored per second on the scene, spec and physical bundles, 1 thread and all;
 //   2. ns per ray of scene::closest_hit against a bare loop over the same primitives, on the rays
@@ -55,8 +57,8 @@ settings parse(int argc, char** argv) {
 void rule() { std::printf("%s\n", std::string(96, '-').c_str()); }
 
 void row(const char* what, const bench::timing& t, const std::string& rate, const std::string& ratio) {
-    std::printf("%-44s %9.1f ms %6.1f%%  %-16s %s\n", what, 1e3 * t.median(), t.spread_percent(), rate.c_str(),
-                ratio.c_str());
+    std::printf("%-44s %9.1f ms %6.1f%% %9.1f ms  %-16s %s\n", what, 1e3 * t.median(), t.spread_percent(),
+                1e3 * t.cpu, rate.c_str(), ratio.c_str());
 }
 
 std::string fmt(const char* f, double v) {
@@ -154,7 +156,7 @@ int main(int argc, char** argv) {
 
     std::printf("photon-bench: %s, %zu caustic + %zu global photons, %d repeats, %u hardware threads\n",
                 how.scene.c_str(), how.photons, how.photons, how.repeats, all);
-    std::printf("%-44s %12s %7s  %-16s %s\n", "", "median", "spread", "rate", "ratio");
+    std::printf("%-44s %12s %7s %12s  %-16s %s\n", "", "median", "spread", "cpu", "rate", "ratio");
 
     // ---- 1. photons stored per second ----------------------------------------------------------
     rule();
@@ -218,9 +220,42 @@ int main(int argc, char** argv) {
     std::printf("3. the spec run (shoot + 3 photon files written) against casting its rays, one thread\n");
     const auto run_1 = bench::time_it(how.repeats, [&] { spec_run<photon::spec_bundle>(scene, how, 1, dir); });
     const auto run_n = bench::time_it(how.repeats, [&] { spec_run<photon::spec_bundle>(scene, how, all, dir); });
+    // What any implementation of the same algorithm and output must also do, done barely: the
+    // emission directions of every emitted photon, and the three files written raw.
+    std::uint64_t emitted = 0;
+    std::vector<photon::dvec3> caustic_points, global_points, all_points;
+    {
+        photon::photon_tracer<bench::scene_t, photon::spec_bundle> tracer(scene, {.seed = 1});
+        const auto r = tracer.shoot({how.photons, how.photons});
+        emitted = r.caustic.stats.emitted + r.global.stats.emitted;
+        for (const auto& p : r.caustic.photons) caustic_points.push_back(p.position());
+        for (const auto& p : r.global.photons) global_points.push_back(p.position());
+        all_points = caustic_points;
+        all_points.insert(all_points.end(), global_points.begin(), global_points.end());
+    }
+    const auto directions = bench::time_it(how.repeats, [&] {
+        photon::spec_rand rng(1);
+        double sum = 0.0;
+        for (std::uint64_t i = 0; i < emitted; ++i) sum += glm::normalize(photon::genrand_hemisphere(rng)).x;
+        bench::keep(sum);
+    });
+    std::vector<char> scratch;
+    const auto raw_files = bench::time_it(how.repeats, [&] {
+        raw_write(caustic_points, dir / "raw-caustic.txt", scratch);
+        raw_write(global_points, dir / "raw-global.txt", scratch);
+        raw_write(all_points, dir / "raw-photons.txt", scratch);
+    });
+    const double floor_seconds = bare_hits.median() + directions.median() + raw_files.median();
     row("bare ray casting of the same rays", bare_hits, per_ray(bare_hits), "1 (reference)");
+    row("  + bare spec directions of emitted photons", directions, fmt("%.1f ns/photon", 1e9 * directions.median() / double(emitted)),
+        fmt("%.2fx the bare casting", directions.median() / bare_hits.median()));
+    row("  + the 3 files written raw (to_chars)", raw_files, "",
+        fmt("%.2fx the bare casting", raw_files.median() / bare_hits.median()));
+    std::printf("%-44s %9.1f ms %29s %.2fx the bare casting: no implementation goes below\n",
+                "  = floor for the same output", 1e3 * floor_seconds, "", floor_seconds / bare_hits.median());
     row("spec run, 1 thread (sequential)", run_1, fmt("%.0f ns/ray", 1e9 * run_1.median() / n_rays),
-        fmt("%.2fx the bare casting (target <= 1.3)", run_1.median() / bare_hits.median()));
+        fmt("%.2fx the bare casting (target <= 1.3), ", run_1.median() / bare_hits.median()) +
+            fmt("%.2fx the floor", run_1.median() / floor_seconds));
     row(("spec run, " + n_threads + " (keyed)").c_str(), run_n, fmt("%.0f ns/ray", 1e9 * run_n.median() / n_rays),
         fmt("%.2fx faster than 1 thread", run_1.median() / run_n.median()));
 
