@@ -1,0 +1,121 @@
+// mesh-bench: BVH build time and closest-hit rays per second on meshes of ~1k to ~75k
+// triangles, side by side with the brute-force loop over every triangle on the small ones.
+// One thread, double precision, the same rays for both, timed in thread CPU time. Usage: mesh-bench [MESHES_DIR]
+// (libcgal-demo's data/meshes; its meshes are skipped, with a note, when absent).
+#include <photon/mesh/mesh.hpp>
+
+#include <algorithm>
+#include <ctime>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+// CPU time of this thread, not wall time: the figures stay meaningful on a shared, loaded
+// machine (where wall time also counts the time other processes had the core).
+struct clock_type {
+    using time_point = double;
+    static double now() noexcept {
+        timespec ts{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+    }
+};
+
+double seconds_since(double start) { return clock_type::now() - start; }
+
+// Half the rays aimed at a random point of a random triangle, half in a uniform direction, all
+// from uniform points of the mesh's box grown by half its size on each side (as in the tests).
+std::vector<photon::ray_t> make_rays(const photon::mesh& m, std::size_t count, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::uniform_int_distribution<std::size_t> pick(0, m.size() - 1);
+    photon::aabb<double> box = m.bounds();
+    const photon::dvec3 grow = 0.5 * box.extent();
+    box.lo -= grow;
+    box.hi += grow;
+    std::vector<photon::ray_t> rays;
+    rays.reserve(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const photon::dvec3 o = box.lo + photon::dvec3(u(rng), u(rng), u(rng)) * (box.hi - box.lo);
+        photon::dvec3 d;
+        if (i % 2 == 0) {
+            const double z = 2.0 * u(rng) - 1.0, phi = 2.0 * std::numbers::pi * u(rng);
+            const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+            d = {r * std::cos(phi), r * std::sin(phi), z};
+        } else {
+            const auto& t = m.triangles()[pick(rng)];
+            double a = u(rng), b = u(rng);
+            if (a + b > 1.0) a = 1.0 - a, b = 1.0 - b;
+            d = glm::normalize(t.v0 + a * (t.v1 - t.v0) + b * (t.v2 - t.v0) - o);
+        }
+        rays.emplace_back(o, d);
+    }
+    return rays;
+}
+
+template <class Query>
+double rays_per_second(const std::vector<photon::ray_t>& rays, Query&& query, std::size_t& hits) {
+    hits = 0;
+    const auto start = clock_type::now();
+    for (const auto& r : rays) hits += bool(query(r));
+    return double(rays.size()) / seconds_since(start);
+}
+
+void run(const std::string& name, const photon::indexed_mesh<double>& input) {
+    // Build: the median of 5 (includes the degenerate-face check, closedness and the BVH).
+    std::vector<double> builds;
+    photon::mesh m;
+    for (int k = 0; k < 5; ++k) {
+        const auto start = clock_type::now();
+        m = photon::mesh(input);
+        builds.push_back(seconds_since(start));
+    }
+    std::sort(builds.begin(), builds.end());
+    const auto rays = make_rays(m, 1'000'000, 42);
+    std::size_t hits = 0;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double bvh = rays_per_second(
+        rays, [&](const photon::ray_t& r) { return m.closest_hit(r, 0.0, inf); }, hits);
+    char brute[64] = "-";
+    if (m.size() <= 6000) {
+        // Fewer rays: the loop costs ~10-20 ns per triangle. The hit counts of both over these
+        // rays are compared (and printed), which also keeps the compiler from dropping the loop.
+        const std::vector<photon::ray_t> few(rays.begin(), rays.begin() + 20'000);
+        std::size_t brute_hits = 0, bvh_hits = 0;
+        const double rate = rays_per_second(
+            few, [&](const photon::ray_t& r) { return m.closest_hit_brute_force(r, 0.0, inf); },
+            brute_hits);
+        (void)rays_per_second(
+            few, [&](const photon::ray_t& r) { return m.closest_hit(r, 0.0, inf); }, bvh_hits);
+        std::snprintf(brute, sizeof brute, "%.3g (x%.0f)%s", rate, bvh / rate,
+                      brute_hits == bvh_hits ? "" : " HIT COUNTS DIFFER");
+    }
+    std::printf("| %-22s | %7zu | %5d | %8.2f | %10.3g | %5.1f%% | %-16s |\n", name.c_str(), m.size(),
+                m.tree().depth(), builds[2] * 1e3, bvh, 100.0 * double(hits) / double(rays.size()),
+                brute);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const std::filesystem::path dir = argc > 1 ? argv[1] : PHOTON_CGAL_MESHES_DIR;
+    std::printf("| mesh                   | triangles | depth | build ms | BVH rays/s | hits   | brute force rays/s (BVH speed-up) |\n");
+    std::printf("|---|---:|---:|---:|---:|---:|---|\n");
+    const auto generated = [](int s) { return photon::make_icosphere<double>(s); };
+    run("icosphere 3", generated(3));
+    for (const char* file : {"elephant.off", "pig.stl", "bunny00.off"}) {
+        if (!std::filesystem::exists(dir / file)) {
+            std::printf("| %-22s | (absent: install libcgal-demo, or pass its data/meshes) |\n", file);
+            continue;
+        }
+        run(file, photon::read_mesh_file(dir / file));
+    }
+    run("icosphere 5", generated(5));
+    run("icosphere 6", generated(6));
+    return 0;
+}
