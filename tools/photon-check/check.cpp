@@ -439,7 +439,7 @@ check_report check_photons(const scene_description& description, const std::vect
         out += format("  %-52s chi2 %10.1f  dof %3.0f  p %-10.3g %s\n", t.name.c_str(), t.outcome.statistic,
                       t.outcome.dof, t.outcome.p, line.rejected ? "REJECTED" : "ok");
         if (line.rejected)
-            report.reasons.push_back(format("%s differ from the spec run (p = %.3g < %.3g)", t.name.c_str(),
+            report.reasons.push_back(format("%s: unlike the spec run (p = %.3g < %.3g)", t.name.c_str(),
                                             t.outcome.p, report.per_test_level));
         report.tests.push_back(std::move(line));
     }
