@@ -8,7 +8,8 @@
 //    rays, with a Newton-refined square root. Two ray sets: the rays the airball spec run casts, and
 //    grazing rays aimed within 1e-13..1e-4 (relative) of a sphere's silhouette from 10 to 10^4 units.
 // 2. rng.csv: spec_rand (glibc) against pcg32, sequential and keyed: ns per uniform(), ns per photon
-//    stream (open + 2 draws), and the chi-square p-value of 10^7 (u1, u2) pairs in 64 x 64 cells.
+//    stream (open + 2 draws), and the chi-square p-value of 10^7 (u1, u2) pairs in 64 x 64 cells,
+//    summed over 5 seeds (one p-value for 5 x 10^7 pairs).
 // 3. density.csv: caustic photons stored against the relative L2 error of the caustic's density on
 //    the airball floor (5 x 8 units under the glass sphere, 0.1-unit cells), against a 10^7-photon
 //    reference run with another seed; spec bundle, keyed, all threads.
@@ -159,25 +160,35 @@ struct rng_row {
     int dof;
 };
 
+/// Pearson's chi-square of n (u1, u2) pairs in 64 x 64 cells, summed over `seeds` independent runs
+/// (seeds 1, 2, ...): the sum of independent chi-squares is a chi-square with the summed degrees of
+/// freedom, so one p-value speaks for all runs and a lucky or unlucky seed weighs less.
 template <class Rng>
-photon::test::chi_square_result pairs_chi_square(bool keyed, std::size_t n) {
+photon::test::chi_square_result pairs_chi_square(bool keyed, std::size_t n, int seeds) {
     constexpr int side = 64;
-    std::vector<double> observed(side * side, 0.0), expected(side * side, double(n) / (side * side));
-    Rng sequential(1);
     const auto cell = [](double u) { return std::min(side - 1, int(u * side)); };
-    for (std::size_t i = 0; i < n; ++i) {
-        double u1, u2;
-        if (keyed) {
-            Rng r = Rng::keyed(1, 0, i);
-            u1 = r.uniform();
-            u2 = r.uniform();
-        } else {
-            u1 = sequential.uniform();
-            u2 = sequential.uniform();
+    photon::test::chi_square_result total;
+    for (int seed = 1; seed <= seeds; ++seed) {
+        std::vector<double> observed(side * side, 0.0), expected(side * side, double(n) / (side * side));
+        Rng sequential(static_cast<std::uint64_t>(seed));
+        for (std::size_t i = 0; i < n; ++i) {
+            double u1, u2;
+            if (keyed) {
+                Rng r = Rng::keyed(static_cast<std::uint64_t>(seed), 0, i);
+                u1 = r.uniform();
+                u2 = r.uniform();
+            } else {
+                u1 = sequential.uniform();
+                u2 = sequential.uniform();
+            }
+            observed[std::size_t(cell(u1) * side + cell(u2))] += 1.0;
         }
-        observed[std::size_t(cell(u1) * side + cell(u2))] += 1.0;
+        const auto one = photon::test::pearson_chi_square(observed, expected);
+        total.statistic += one.statistic;
+        total.dof += one.dof;
     }
-    return photon::test::pearson_chi_square(observed, expected);
+    total.p_value = photon::test::chi_square_survival(total.statistic, total.dof);
+    return total;
 }
 
 template <class Rng>
@@ -198,8 +209,9 @@ std::vector<rng_row> measure_rng(const std::string& name, std::size_t n) {
         bench::keep(sum);
     });
     const double per_uniform = 1e9 * uniform_time.median() / double(draws);
-    const auto seq = pairs_chi_square<Rng>(false, n);
-    const auto key = pairs_chi_square<Rng>(true, n);
+    const int seeds = n >= 10'000'000 ? 5 : 2;
+    const auto seq = pairs_chi_square<Rng>(false, n, seeds);
+    const auto key = pairs_chi_square<Rng>(true, n, seeds);
     return {{name, "sequential", per_uniform, 2 * per_uniform, seq.statistic, seq.p_value, seq.dof},
             {name, "keyed", per_uniform, 1e9 * stream_time.median() / double(n), key.statistic, key.p_value, key.dof}};
 }
@@ -296,8 +308,9 @@ int main(int argc, char** argv) {
         std::ofstream csv(out / "rng.csv");
         csv << "generator,mode,ns_per_uniform,ns_per_stream,chi_square,dof,p_value\n";
         std::printf("\n| generator | streams | ns per uniform() | ns per photon stream (open + 2 draws) | "
-                    "chi-square (dof) of %zu pairs, 64x64 cells | p-value |\n|---|---|---:|---:|---:|---:|\n",
-                    pairs);
+                    "chi-square (dof), %zu pairs in 64x64 cells, summed over %d seeds | p-value |\n"
+                    "|---|---|---:|---:|---:|---:|\n",
+                    pairs, pairs >= 10'000'000 ? 5 : 2);
         for (const auto& r : rng_rows) {
             csv << r.generator << ',' << r.mode << ',' << r.ns_per_uniform << ',' << r.ns_per_stream << ','
                 << r.chi_square << ',' << r.dof << ',' << r.p_value << '\n';
@@ -317,9 +330,9 @@ int main(int argc, char** argv) {
         return floor_grid(scene, r.photons);
     }();
     std::ofstream csv(out / "density.csv");
-    csv << "photons,seconds,relative_l2_error\n";
-    std::printf("\n| caustic photons | seconds (%u threads) | relative L2 error of the floor density |\n"
-                "|---:|---:|---:|\n",
+    csv << "photons,seconds,relative_l2_error,error_against_truth\n";
+    std::printf("\n| caustic photons | seconds (%u threads) | relative L2 error against the reference | "
+                "estimated error against the truth |\n|---:|---:|---:|---:|\n",
                 threads);
     for (const std::size_t n : {1'000u, 3'000u, 10'000u, 30'000u, 100'000u, 300'000u, 1'000'000u, 3'000'000u}) {
         if (n * 3 > reference_photons) break;
@@ -327,9 +340,11 @@ int main(int argc, char** argv) {
         photon::pass_result<photon::pointer_storage> r;
         const double s = bench::seconds([&] { r = tracer.shoot_caustic(n); });
         const double error = floor_grid(scene, r.photons).relative_l2(reference);
-        csv << n << ',' << s << ',' << error << '\n';
-        std::printf("| %zu | %.3f | %.3f |\n", n, s, error);
+        // Both runs are noisy: error^2 = c^2 / n + c^2 / n_ref for a histogram; take the n part.
+        const double truth = error / std::sqrt(1.0 + double(n) / double(reference_photons));
+        csv << n << ',' << s << ',' << error << ',' << truth << '\n';
+        std::printf("| %zu | %.3f | %.3f | %.3f |\n", n, s, error, truth);
     }
-    std::printf("| %zu (reference, seed 1) | %.1f | 0 |\n", reference_photons, reference_seconds);
+    std::printf("| %zu (reference, seed 1) | %.1f | 0 | |\n", reference_photons, reference_seconds);
     return 0;
 }

@@ -65,7 +65,10 @@ def main():
     n = [int(r["photons"]) for r in dens]
     s = [float(r["seconds"]) for r in dens]
     e = [float(r["relative_l2_error"]) for r in dens]
-    ax.loglog(n, e, "o-", color="tab:green", label="spec bundle, keyed")
+    ax.loglog(n, e, "o-", color="tab:green", label="against the 10^7-photon reference")
+    truth = [float(r["error_against_truth"]) for r in dens]
+    ax.loglog(n, truth, "s--", color="tab:olive", markersize=4,
+              label="against the truth (reference noise taken out)")
     for x, y, t in zip(n, e, s):
         ax.annotate(f"{t:.2g} s", (x, y), textcoords="offset points", xytext=(5, 5), fontsize=8)
     ax.loglog([n[0], n[-1]], [e[0], e[0] * (n[0] / n[-1]) ** 0.5], ":", color="gray", label="1/sqrt(N) from the first point")
