@@ -249,7 +249,7 @@ TEMPLATE_TEST_CASE("spheres of radius 1e-6: hits on the surface, through and out
         if constexpr (std::is_same_v<T, double>) {
             const auto w = photon::refract_snell(ray.direction(), h->normal, T(1) / T(1.5));
             REQUIRE(bool(w));
-            const photon::basic_ray<T> inside(photon::spawn_origin(h->point, h->normal, *w), *w);
+            const photon::basic_ray<T> inside(photon::spawn_origin(*h, *w), *w);
             const auto far = s.intersect(inside, T(0), std::numeric_limits<T>::infinity());
             REQUIRE(bool(far));
             const double chord = -2.0 * double(r) * glm::dot(*w, h->normal);
@@ -268,16 +268,17 @@ namespace {
 // sphere is convex; a plane is flat); a ray refracted into a sphere must meet it only at the far
 // side: t within the spawn margin's effect (4 margin / cos(theta_t)) plus 16 eps (|c| + r) /
 // cos(theta_t) of the chord 2 r cos(theta_t); a ray refracted through a plane never again.
-// Precondition, from spawn_origin's contract (a margin relative to |p|): the sphere is larger
-// than 1000 margins; smaller ones are skipped and counted.
+// Precondition, from spawn_origin's contract (a margin relative to max(|p|, |c| + r)): the sphere
+// is larger than 1000 margins; smaller ones are skipped and counted.
 template <class T>
 struct spawn_stats {
     int spawns = 0, rehits = 0, short_chords = 0, skipped_small = 0;
 };
 
 template <class T>
-T spawn_margin(const photon::vec3<T>& p) {
-    return std::numeric_limits<T>::epsilon() * (std::is_same_v<T, float> ? T(64) : T(65536)) * photon::max_abs_component(p);
+T spawn_margin(const photon::vec3<T>& p, T error_scale = T(0)) {
+    return std::numeric_limits<T>::epsilon() * (std::is_same_v<T, float> ? T(64) : T(65536)) *
+           std::fmax(photon::max_abs_component(p), error_scale);
 }
 
 template <class T>
@@ -308,14 +309,14 @@ spawn_stats<T> spawn_on_spheres(std::uint64_t seed, double center_scale, double 
         if (!h || glm::dot(ray.direction(), h->normal) >= T(0)) continue; // want a hit from outside
         ++out.spawns;
         const photon::vec3<T> mirror = photon::reflect(ray.direction(), h->normal);
-        const photon::basic_ray<T> away(photon::spawn_origin(h->point, h->normal, mirror), mirror);
+        const photon::basic_ray<T> away(photon::spawn_origin(*h, mirror), mirror);
         if (s.intersect(away, T(0), inf)) ++out.rehits;
         if (auto w = photon::refract_snell(ray.direction(), h->normal, T(1) / T(1.5))) {
-            const photon::basic_ray<T> in(photon::spawn_origin(h->point, h->normal, *w), *w);
+            const photon::basic_ray<T> in(photon::spawn_origin(*h, *w), *w);
             const auto far = s.intersect(in, T(0), inf);
             const double cos_t = -double(glm::dot(*w, h->normal));
             const double chord = 2.0 * radius * cos_t;
-            const double tolerance = (4 * double(spawn_margin(h->point)) + 16 * teps * (glm::length(c) + radius)) / cos_t;
+            const double tolerance = (4 * double(spawn_margin(h->point, h->error_scale)) + 16 * teps * (glm::length(c) + radius)) / cos_t;
             if (!far || far->t < chord / 2) ++out.rehits; // met the entry side again, or nothing
             else if (std::fabs(double(far->t) - chord) > tolerance) ++out.short_chords;
         }
@@ -340,11 +341,11 @@ spawn_stats<T> spawn_on_planes(std::uint64_t seed, double scale, int count) {
         if (!h) continue;
         ++out.spawns;
         const photon::vec3<T> mirror = photon::reflect(ray.direction(), h->normal);
-        if (pl.intersect(photon::basic_ray<T>(photon::spawn_origin(h->point, h->normal, mirror), mirror), T(0), inf))
+        if (pl.intersect(photon::basic_ray<T>(photon::spawn_origin(*h, mirror), mirror), T(0), inf))
             ++out.rehits;
         const photon::vec3<T> facing = glm::dot(ray.direction(), h->normal) < T(0) ? h->normal : -h->normal;
         if (auto w = photon::refract_snell(ray.direction(), facing, T(1) / T(1.5)))
-            if (pl.intersect(photon::basic_ray<T>(photon::spawn_origin(h->point, h->normal, *w), *w), T(0), inf))
+            if (pl.intersect(photon::basic_ray<T>(photon::spawn_origin(*h, *w), *w), T(0), inf))
                 ++out.rehits;
     }
     return out;
@@ -377,13 +378,11 @@ TEMPLATE_TEST_CASE("rays spawned after reflection and refraction never re-hit th
     }
 }
 
-// KNOWN BUG (reported, not fixed here: the fix needs the hit to carry an error bound into the
-// tracer's spawn_origin call). spawn_origin's margin is relative to |p|, but a sphere's hit point
-// p = c + r n is rounded relative to |c| + r: where a sphere passes near the world origin, |p| is
-// tiny, the margin falls below p's own rounding, and a reflected ray re-hits the sphere (from
-// just inside it, at the far wall). Double fails for hits within ~1e-6 r of the origin, float
-// (64 ulps) within ~1e-3 r. [!shouldfail]: remove the tag when spawn_origin is fixed.
-TEMPLATE_TEST_CASE("rays spawned near the origin on a sphere through it never re-hit it", "[extremes][spawn][!shouldfail]",
+// Where a sphere passes near the world origin, |p| is tiny but p = c + r n is rounded relative to
+// |c| + r. A margin relative to |p| alone fell below that rounding and reflected rays re-hit the
+// sphere (6,143 of 20,000 spawns in double within 1e-7 r of the origin, 5,751 in float within
+// 1e-3 r); the hit now carries |c| + r as its error scale and the margin follows it.
+TEMPLATE_TEST_CASE("rays spawned near the origin on a sphere through it never re-hit it", "[extremes][spawn]",
                    float, double) {
     using T = TestType;
     const double aim = std::is_same_v<T, float> ? 1e-3 : 1e-7;

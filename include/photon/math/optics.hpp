@@ -72,15 +72,19 @@ template <std::floating_point T>
 }
 
 /// Where a ray leaving surface point p (unit geometric normal n) in direction w starts: p pushed
-/// along n, to the side w goes, by a margin far above the rounding of p's computation (65,536 ulps
-/// of p's largest coordinate in double, 2^-36 relative; 64 ulps in float), so that the surface it
-/// leaves is not hit again at t ~ 0.
+/// along n, to the side w goes, by a margin far above the rounding of p's computation, so that the
+/// surface it leaves is not hit again at t ~ 0. The rounding of p is proportional to the larger of
+/// |p| and `error_scale`, the magnitude p was computed from (for a sphere |centre| + radius: its
+/// hit points near the world origin are tiny but come from large numbers). The margin is 65,536
+/// ulps of that (2^-36 relative) in double, 64 ulps in float. `spawn_origin(hit, w)` in
+/// scene/hit.hpp passes a hit's own scale.
 template <std::floating_point T>
-[[nodiscard]] vec3<T> spawn_origin(const vec3<T>& p, const vec3<T>& n, const vec3<T>& w) noexcept {
+[[nodiscard]] vec3<T> spawn_origin(const vec3<T>& p, const vec3<T>& n, const vec3<T>& w,
+                                   T error_scale = T(0)) noexcept {
     constexpr T relative =
         std::numeric_limits<T>::epsilon() * (std::is_same_v<T, float> ? T(64) : T(65536));
-    const T margin = relative * std::fmax(max_abs_component(p), std::numeric_limits<T>::min());
-    return p + std::copysign(margin, glm::dot(w, n)) * n;
+    const T scale = std::fmax(std::fmax(max_abs_component(p), error_scale), std::numeric_limits<T>::min());
+    return p + std::copysign(relative * scale, glm::dot(w, n)) * n;
 }
 
 } // namespace photon

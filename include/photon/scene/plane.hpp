@@ -34,7 +34,7 @@ struct basic_plane {
         if (!(t > t_min) || !(t < t_max)) return std::nullopt;
         vec3<T> p = ray.at(t);
         p -= (glm::dot(normal, p) - distance) * normal; // back onto the plane: undoes o + t d's rounding
-        return surface_hit<T>{t, p, normal};
+        return surface_hit<T>{t, p, normal, T(0)}; // p's rounding is relative to |p| (|distance| <= |p|)
     }
 };
 

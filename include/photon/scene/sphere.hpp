@@ -65,7 +65,8 @@ struct basic_sphere {
         if (!(length > T(0))) return std::nullopt;
         n /= length;
         if constexpr (!std::is_same_v<Algorithm, naive_quadratic>) p = center + radius * n;
-        return surface_hit<T>{t, p, n};
+        // p = o + t d (naive) or c + r n (robust): rounded relative to |c| + r, not to |p|.
+        return surface_hit<T>{t, p, n, max_abs_component(center) + radius};
     }
 };
 

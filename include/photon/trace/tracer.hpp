@@ -219,7 +219,7 @@ public:
                 const dvec3 u = p.direction();
                 const std::optional<dvec3> t = refraction_.transmit(u, h->normal, m.ior);
                 const dvec3 w = t ? *t : reflect(u, h->normal); // TIR: mirror
-                p.reset(spawn_origin(dvec3(h->point), dvec3(h->normal), w), w);
+                p.reset(spawn_origin(*h, w), w);
                 continue;
             }
             if (bounce == 0) return path_end::opaque_first_hit;
@@ -249,7 +249,7 @@ public:
             } else {
                 return stick(p, *h);
             }
-            p.reset(spawn_origin(dvec3(h->point), dvec3(h->normal), w), w);
+            p.reset(spawn_origin(*h, w), w);
         }
     }
 
