@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 using photon::dvec3;
@@ -100,4 +101,15 @@ TEST_CASE("spawn_origin moves off the surface to the side the new direction goes
     CHECK(up.y > p.y);
     CHECK(down.y < p.y);
     CHECK(up.y - p.y < 1e-9); // a small margin: 2^-36 of the largest coordinate
+}
+
+TEST_CASE("Snell's law with eta = 1 at grazing incidence keeps the normal component", "[optics]") {
+    // cos(theta_i) = 1e-12: the radicand must be c^2 = 1e-24, not 1 - (1 - c^2) = 0, or the
+    // result loses its normal component and leaves the surface 1e-12 off u.
+    const double c = 1e-12;
+    const dvec3 u = glm::normalize(dvec3(std::sqrt(1 - c * c), -c, 0.0));
+    const auto t = photon::refract_snell(u, dvec3(0, 1, 0), 1.0);
+    REQUIRE(t);
+    CHECK(t->y < 0.0);
+    CHECK(glm::length(*t - u) < 4 * std::numeric_limits<double>::epsilon() * c + 1e-30);
 }

@@ -23,9 +23,12 @@ template <std::floating_point T>
 }
 
 /// `cos(theta_2)^2 = 1 - eta^2 (1 - cos(theta_1)^2)` (Snell's law squared); negative on TIR.
+/// Evaluated as `(1 - eta^2) + eta^2 cos(theta_1)^2`: at grazing incidence with eta near 1 the
+/// written form cancels 1 - (1 - c^2) and loses the c^2 it should return.
 template <std::floating_point T>
 [[nodiscard]] constexpr T cos2_transmitted(T cos_theta_i, T eta) noexcept {
-    return T(1) - eta * eta * (T(1) - cos_theta_i * cos_theta_i);
+    const T eta2 = eta * eta;
+    return (T(1) - eta2) + eta2 * (cos_theta_i * cos_theta_i);
 }
 
 namespace detail {
