@@ -16,3 +16,10 @@ if(EXISTS ${photon_cgal_data} AND NOT EXISTS ${photon_cgal_meshes}/cactus.off)
        PATTERNS data/meshes/sphere.off data/meshes/cactus.off)
 endif()
 target_compile_definitions(test_mesh PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_cgal_meshes}")
+
+# GCC 12 with -fsanitize=address,undefined at -O3 reports -Wmaybe-uninitialized inside CGAL's
+# Epic_converter (a std::pair<Ray_3, bool>) and OpenMesh's PropertyT::push_back (a default
+# VectorT): false positives in the libraries' code, inlined into ours. Only there, only then.
+if(PHOTON_SANITIZE)
+  target_compile_options(test_mesh PRIVATE -Wno-maybe-uninitialized)
+endif()
