@@ -38,7 +38,7 @@ struct settings {
 };
 
 #ifdef PHOTON_SHOOT_WITH_MESH
-using scene_type = photon::scene<photon::sphere, photon::plane, photon::triangle_mesh>;
+using scene_type = photon::scene<photon::sphere, photon::plane, photon::mesh>;
 #else
 using scene_type = photon::scene<photon::sphere, photon::plane>;
 #endif
