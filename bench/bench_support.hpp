@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -58,6 +59,25 @@ timing time_it(int repeats, F&& f) {
 template <class T>
 inline void keep(const T& value) {
     asm volatile("" : : "g"(&value) : "memory");
+}
+
+/// Times several things in turns (one run of each, then again): a change of load on a shared
+/// machine then falls on all of them alike instead of on whichever ran during it.
+inline std::vector<timing> time_interleaved(int repeats, const std::vector<std::function<void()>>& jobs) {
+    std::vector<timing> out(jobs.size());
+    std::vector<std::vector<double>> cpu(jobs.size());
+    for (int i = 0; i < repeats; ++i)
+        for (std::size_t j = 0; j < jobs.size(); ++j) {
+            const std::clock_t c0 = std::clock();
+            out[j].runs.push_back(seconds(jobs[j]));
+            cpu[j].push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
+        }
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+        std::sort(out[j].runs.begin(), out[j].runs.end());
+        std::sort(cpu[j].begin(), cpu[j].end());
+        out[j].cpu = cpu[j][cpu[j].size() / 2];
+    }
+    return out;
 }
 
 inline scene_t load_scene(const std::string& path) {

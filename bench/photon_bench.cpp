@@ -1,8 +1,10 @@
 // photon-bench: every speed comparison of docs/performance.md, side by side in one run, as ratios.
 //   photon-bench [--scene scenes/airball.txt] [--repeats 5] [--photons 250000] [--tmp DIR]
-// Each figure is the median of the repeats; "spread" is (slowest - fastest) / median; "cpu" is the
-// median processor time of all threads (std::clock): on a busy machine, wall-clock speed-ups shrink
-// but cpu stays what the work costs.
+// Each line: the fastest and the median of the repeats, "spread" = (slowest - fastest) / median, and
+// "cpu" = the median processor time of all threads (std::clock). Rates and ratios use the fastest
+// repeat, the one least disturbed by other work on a shared machine; configurations being compared
+// run in turns (time_interleaved) so a change of load falls on all alike. On a busy machine
+// wall-clock speed-ups shrink but cpu stays what the work costs.
 // Tables:
 //   1. photons stored per second on the scene, spec and physical bundles, 1 thread and all;
 //   2. ns per ray of scene::closest_hit against a bare loop over the same primitives, on the rays
@@ -20,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -57,8 +60,8 @@ settings parse(int argc, char** argv) {
 void rule() { std::printf("%s\n", std::string(96, '-').c_str()); }
 
 void row(const char* what, const bench::timing& t, const std::string& rate, const std::string& ratio) {
-    std::printf("%-44s %9.1f ms %6.1f%% %9.1f ms  %-16s %s\n", what, 1e3 * t.median(), t.spread_percent(),
-                1e3 * t.cpu, rate.c_str(), ratio.c_str());
+    std::printf("%-44s %8.1f ms %8.1f ms %6.1f%% %8.1f ms  %-16s %s\n", what, 1e3 * t.best(), 1e3 * t.median(),
+                t.spread_percent(), 1e3 * t.cpu, rate.c_str(), ratio.c_str());
 }
 
 std::string fmt(const char* f, double v) {
@@ -68,14 +71,14 @@ std::string fmt(const char* f, double v) {
 }
 
 template <class Bundle>
-bench::timing shoot_timing(const bench::scene_t& scene, const settings& how, unsigned threads,
-                           photon::stream_mode streams) {
-    return bench::time_it(how.repeats, [&] {
+std::function<void()> shoot_job(const bench::scene_t& scene, const settings& how, unsigned threads,
+                                photon::stream_mode streams) {
+    return [&scene, &how, threads, streams] {
         photon::photon_tracer<bench::scene_t, Bundle> tracer(
             scene, {.seed = 1, .threads = threads, .streams = streams});
         const auto r = tracer.shoot({how.photons, how.photons});
         bench::keep(r.caustic.photons.size());
-    });
+    };
 }
 
 /// The whole spec run as photon-shoot does it, minus the pictures: shoot, then the three photon
@@ -95,11 +98,8 @@ void spec_run(const bench::scene_t& scene, const settings& how, unsigned threads
     files.commit();
 }
 
-/// Raw baseline: to_chars into one buffer, one fwrite.
-void raw_write(const std::vector<photon::dvec3>& points, const std::filesystem::path& path, std::vector<char>& buf) {
-    buf.resize(points.size() * 3 * 25 + 16);
-    char* p = buf.data();
-    char* const end = buf.data() + buf.size();
+/// Raw baseline: to_chars from `p` on; returns the end.
+char* raw_format_at(const std::vector<photon::dvec3>& points, char* p, char* const end) {
     for (const auto& x : points) {
         p = std::to_chars(p, end, x.x).ptr;
         *p++ = ' ';
@@ -108,10 +108,26 @@ void raw_write(const std::vector<photon::dvec3>& points, const std::filesystem::
         p = std::to_chars(p, end, x.z).ptr;
         *p++ = '\n';
     }
+    return p;
+}
+
+/// Raw baseline: to_chars into one buffer; returns the bytes written.
+std::size_t raw_format(const std::vector<photon::dvec3>& points, std::vector<char>& buf) {
+    buf.resize(points.size() * 3 * 25 + 16);
+    return std::size_t(raw_format_at(points, buf.data(), buf.data() + buf.size()) - buf.data());
+}
+
+/// Raw baseline: one fopen, fwrite, fclose.
+void raw_file(const std::filesystem::path& path, const char* bytes, std::size_t size) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) throw std::runtime_error("cannot write " + path.string());
-    std::fwrite(buf.data(), 1, std::size_t(p - buf.data()), f);
+    std::fwrite(bytes, 1, size, f);
     std::fclose(f);
+}
+
+/// Raw baseline: to_chars into one buffer, one fwrite.
+void raw_write(const std::vector<photon::dvec3>& points, const std::filesystem::path& path, std::vector<char>& buf) {
+    raw_file(path, buf.data(), raw_format(points, buf));
 }
 
 /// Raw baseline: one fread, from_chars over the bytes.
@@ -156,28 +172,32 @@ int main(int argc, char** argv) {
 
     std::printf("photon-bench: %s, %zu caustic + %zu global photons, %d repeats, %u hardware threads\n",
                 how.scene.c_str(), how.photons, how.photons, how.repeats, all);
-    std::printf("%-44s %12s %7s %12s  %-16s %s\n", "", "median", "spread", "cpu", "rate", "ratio");
+    std::printf("%-44s %11s %11s %7s %11s  %-16s %s\n", "", "fastest", "median", "spread", "cpu", "rate",
+                "ratio (of the fastest runs)");
 
     // ---- 1. photons stored per second ----------------------------------------------------------
     rule();
     std::printf("1. shoot(): photons stored per second\n");
     using sm = photon::stream_mode;
-    const auto spec_seq = shoot_timing<photon::spec_bundle>(scene, how, 1, sm::sequential);
-    const auto spec_key1 = shoot_timing<photon::spec_bundle>(scene, how, 1, sm::keyed);
-    const auto spec_keyn = shoot_timing<photon::spec_bundle>(scene, how, all, sm::keyed);
-    const auto phys_1 = shoot_timing<photon::physical_bundle>(scene, how, 1, sm::keyed);
-    const auto phys_n = shoot_timing<photon::physical_bundle>(scene, how, all, sm::keyed);
-    const auto per_second = [&](const bench::timing& t) { return fmt("%.2f M/s", stored / t.median() / 1e6); };
+    const auto shoots = bench::time_interleaved(
+        how.repeats, {shoot_job<photon::spec_bundle>(scene, how, 1, sm::sequential),
+                      shoot_job<photon::spec_bundle>(scene, how, 1, sm::keyed),
+                      shoot_job<photon::spec_bundle>(scene, how, all, sm::keyed),
+                      shoot_job<photon::physical_bundle>(scene, how, 1, sm::keyed),
+                      shoot_job<photon::physical_bundle>(scene, how, all, sm::keyed)});
+    const auto& [spec_seq, spec_key1, spec_keyn, phys_1, phys_n] =
+        std::tie(shoots[0], shoots[1], shoots[2], shoots[3], shoots[4]);
+    const auto per_second = [&](const bench::timing& t) { return fmt("%.2f M/s", stored / t.best() / 1e6); };
     const std::string n_threads = std::to_string(all) + " threads";
     row("spec, sequential (one srand), 1 thread", spec_seq, per_second(spec_seq), "1 (reference)");
     row("spec, keyed, 1 thread", spec_key1, per_second(spec_key1),
-        fmt("%.2fx the sequential time", spec_key1.median() / spec_seq.median()));
+        fmt("%.2fx the sequential time", spec_key1.best() / spec_seq.best()));
     row(("spec, keyed, " + n_threads).c_str(), spec_keyn, per_second(spec_keyn),
-        fmt("%.2fx faster than keyed 1 thread", spec_key1.median() / spec_keyn.median()) +
-            fmt(", %.2fx than sequential", spec_seq.median() / spec_keyn.median()));
+        fmt("%.2fx faster than keyed 1 thread", spec_key1.best() / spec_keyn.best()) +
+            fmt(", %.2fx than sequential", spec_seq.best() / spec_keyn.best()));
     row("physical, keyed, 1 thread", phys_1, per_second(phys_1), "1 (reference)");
     row(("physical, keyed, " + n_threads).c_str(), phys_n, per_second(phys_n),
-        fmt("%.2fx faster than 1 thread", phys_1.median() / phys_n.median()));
+        fmt("%.2fx faster than 1 thread", phys_1.best() / phys_n.best()));
 
     // ---- 2. closest hit: library against the bare loop ------------------------------------------
     rule();
@@ -209,29 +229,28 @@ int main(int argc, char** argv) {
             if (const auto h = bare.closest_hit(r); h.surface >= 0) sum += h.t + h.point.x + h.normal.y;
         bench::keep(sum);
     });
-    const auto per_ray = [&](const bench::timing& t) { return fmt("%.1f ns/ray", 1e9 * t.median() / n_rays); };
+    const auto per_ray = [&](const bench::timing& t) { return fmt("%.1f ns/ray", 1e9 * t.best() / n_rays); };
     row("bare loop over the same primitives (limit)", bare_hits, per_ray(bare_hits), "1 (reference)");
     row("scene::closest_hit", library_hits, per_ray(library_hits),
-        fmt("%.2fx the bare loop", library_hits.median() / bare_hits.median()) +
+        fmt("%.2fx the bare loop", library_hits.best() / bare_hits.best()) +
             fmt(" (%.0f rays disagree)", double(disagree)));
 
     // ---- 3. the whole spec run against bare ray casting -------------------------------------------
     rule();
     std::printf("3. the spec run (shoot + 3 photon files written) against casting its rays, one thread\n");
-    const auto run_1 = bench::time_it(how.repeats, [&] { spec_run<photon::spec_bundle>(scene, how, 1, dir); });
-    const auto run_n = bench::time_it(how.repeats, [&] { spec_run<photon::spec_bundle>(scene, how, all, dir); });
+    const auto runs = bench::time_interleaved(how.repeats, {[&] { spec_run<photon::spec_bundle>(scene, how, 1, dir); },
+                                                            [&] { spec_run<photon::spec_bundle>(scene, how, all, dir); }});
+    const auto& [run_1, run_n] = std::tie(runs[0], runs[1]);
     // What any implementation of the same algorithm and output must also do, done barely: the
     // emission directions of every emitted photon, and the three files written raw.
     std::uint64_t emitted = 0;
-    std::vector<photon::dvec3> caustic_points, global_points, all_points;
+    std::vector<photon::dvec3> caustic_points, global_points;
     {
         photon::photon_tracer<bench::scene_t, photon::spec_bundle> tracer(scene, {.seed = 1});
         const auto r = tracer.shoot({how.photons, how.photons});
         emitted = r.caustic.stats.emitted + r.global.stats.emitted;
         for (const auto& p : r.caustic.photons) caustic_points.push_back(p.position());
         for (const auto& p : r.global.photons) global_points.push_back(p.position());
-        all_points = caustic_points;
-        all_points.insert(all_points.end(), global_points.begin(), global_points.end());
     }
     const auto directions = bench::time_it(how.repeats, [&] {
         photon::spec_rand rng(1);
@@ -240,24 +259,29 @@ int main(int argc, char** argv) {
         bench::keep(sum);
     });
     std::vector<char> scratch;
-    const auto raw_files = bench::time_it(how.repeats, [&] {
-        raw_write(caustic_points, dir / "raw-caustic.txt", scratch);
-        raw_write(global_points, dir / "raw-global.txt", scratch);
-        raw_write(all_points, dir / "raw-photons.txt", scratch);
+    scratch.resize((caustic_points.size() + global_points.size()) * 3 * 25 + 16);
+    const auto raw_files = bench::time_it(how.repeats, [&] { // formatted once, as photon-shoot does
+        char* const begin = scratch.data();
+        char* const end = scratch.data() + scratch.size();
+        char* const middle = raw_format_at(caustic_points, begin, end);
+        char* const last = raw_format_at(global_points, middle, end);
+        raw_file(dir / "raw-caustic.txt", begin, std::size_t(middle - begin));
+        raw_file(dir / "raw-global.txt", middle, std::size_t(last - middle));
+        raw_file(dir / "raw-photons.txt", begin, std::size_t(last - begin));
     });
-    const double floor_seconds = bare_hits.median() + directions.median() + raw_files.median();
+    const double floor_seconds = bare_hits.best() + directions.best() + raw_files.best();
     row("bare ray casting of the same rays", bare_hits, per_ray(bare_hits), "1 (reference)");
-    row("  + bare spec directions of emitted photons", directions, fmt("%.1f ns/photon", 1e9 * directions.median() / double(emitted)),
-        fmt("%.2fx the bare casting", directions.median() / bare_hits.median()));
-    row("  + the 3 files written raw (to_chars)", raw_files, "",
-        fmt("%.2fx the bare casting", raw_files.median() / bare_hits.median()));
-    std::printf("%-44s %9.1f ms %29s %.2fx the bare casting: no implementation goes below\n",
-                "  = floor for the same output", 1e3 * floor_seconds, "", floor_seconds / bare_hits.median());
-    row("spec run, 1 thread (sequential)", run_1, fmt("%.0f ns/ray", 1e9 * run_1.median() / n_rays),
-        fmt("%.2fx the bare casting (target <= 1.3), ", run_1.median() / bare_hits.median()) +
-            fmt("%.2fx the floor", run_1.median() / floor_seconds));
-    row(("spec run, " + n_threads + " (keyed)").c_str(), run_n, fmt("%.0f ns/ray", 1e9 * run_n.median() / n_rays),
-        fmt("%.2fx faster than 1 thread", run_1.median() / run_n.median()));
+    row("  + bare spec directions of emitted photons", directions, fmt("%.1f ns/photon", 1e9 * directions.best() / double(emitted)),
+        fmt("%.2fx the bare casting", directions.best() / bare_hits.best()));
+    row("  + the 3 files: to_chars once, 3 fwrites", raw_files, "",
+        fmt("%.2fx the bare casting", raw_files.best() / bare_hits.best()));
+    std::printf("%-44s %8.1f ms %41s %.2fx the bare casting: no implementation goes below\n",
+                "  = floor for the same output", 1e3 * floor_seconds, "", floor_seconds / bare_hits.best());
+    row("spec run, 1 thread (sequential)", run_1, fmt("%.0f ns/ray", 1e9 * run_1.best() / n_rays),
+        fmt("%.2fx the bare casting (target <= 1.3), ", run_1.best() / bare_hits.best()) +
+            fmt("%.2fx the floor", run_1.best() / floor_seconds));
+    row(("spec run, " + n_threads + " (keyed)").c_str(), run_n, fmt("%.0f ns/ray", 1e9 * run_n.best() / n_rays),
+        fmt("%.2fx faster than 1 thread", run_1.best() / run_n.best()));
 
     // ---- 4. photon files ---------------------------------------------------------------------------
     rule();
@@ -278,17 +302,17 @@ int main(int argc, char** argv) {
     const auto raw_w = bench::time_it(how.repeats, [&] { raw_write(points, raw_path, raw_buffer); });
     const bool same_bytes = read_bytes(lib_path) == read_bytes(raw_path);
     const double mb = double(std::filesystem::file_size(raw_path)) / 1e6;
-    const auto per_mb = [&](const bench::timing& t) { return fmt("%.0f MB/s", mb / t.median()); };
+    const auto per_mb = [&](const bench::timing& t) { return fmt("%.0f MB/s", mb / t.best()); };
     row("raw to_chars + fwrite", raw_w, per_mb(raw_w), "1 (reference)");
     row("positions_text + output_files", lib_write, per_mb(lib_write),
-        fmt("%.2fx the raw write (target <= 1.2)", lib_write.median() / raw_w.median()) +
+        fmt("%.2fx the raw write (target <= 1.2)", lib_write.best() / raw_w.best()) +
             (same_bytes ? ", same bytes" : ", BYTES DIFFER"));
     std::vector<photon::dvec3> lib_points, raw_points;
     const auto raw_r = bench::time_it(how.repeats, [&] { raw_points = raw_read(raw_path); });
     const auto lib_r = bench::time_it(how.repeats, [&] { lib_points = photon::read_positions(lib_path); });
     row("raw fread + from_chars", raw_r, per_mb(raw_r), "1 (reference)");
     row("read_positions (checked, positioned errors)", lib_r, per_mb(lib_r),
-        fmt("%.2fx the raw read", lib_r.median() / raw_r.median()) +
+        fmt("%.2fx the raw read", lib_r.best() / raw_r.best()) +
             (lib_points == points && raw_points == points ? ", round trip exact" : ", ROUND TRIP DIFFERS"));
     rule();
     return 0;
