@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--out", how.out, "output folder")->capture_default_str();
     app.add_flag("--lenient", how.lenient, "skip unknown words in the scene with a warning");
-    app.add_option("--threads", how.threads, "threads to trace on (0: all cores); the photons do not depend on it")
+    app.add_option("--threads", how.threads, "threads to trace on (0: all cores); keyed photons do not depend on it")
         ->check(CLI::Range(0u, 4096u))
         ->capture_default_str();
     app.add_option("--streams", how.streams,
@@ -194,6 +194,9 @@ int main(int argc, char** argv) {
         const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
         for (const auto& w : description.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         const auto scene = photon::make_scene<scene_type>(description);
+#ifdef PHOTON_SHOOT_WITH_MESH
+        for (const auto& w : photon::mesh_warnings(scene)) std::fprintf(stderr, "%s\n", w.c_str());
+#endif
         if (scene.lights().empty())
             throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: there is nothing to shoot");
         return how.policy == "spec" ? run<photon::spec_bundle>(scene, how)
