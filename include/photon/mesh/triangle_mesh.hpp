@@ -230,8 +230,12 @@ private:
         const data& d = *data_;
         mesh_hit<T> out;
         out.t = h->t;
-        out.point = h->point_on(d.triangles[index]);
+        const triangle_type& tri = d.triangles[index];
+        out.point = h->point_on(tri);
         out.normal = d.normals[index];
+        // The point is a weighted sum of the vertices: rounded relative to their size, not its own.
+        out.error_scale = std::fmax(max_abs_component(tri.v0),
+                                    std::fmax(max_abs_component(tri.v1), max_abs_component(tri.v2)));
         out.face = d.faces[index];
         out.barycentric = h->barycentric;
         return out;
