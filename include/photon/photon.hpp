@@ -22,6 +22,7 @@
 #include <photon/scene/plane.hpp>
 #include <photon/scene/scene.hpp>
 #include <photon/scene/sphere.hpp>
+#include <photon/stats/distributions.hpp>
 #include <photon/store/storage.hpp>
 #include <photon/trace/bundles.hpp>
 #include <photon/trace/flux.hpp>

@@ -152,7 +152,7 @@ private:
                 const dvec3 u = p.direction();
                 const auto t = refraction_.transmit(u, h->normal, mat.ior);
                 const dvec3 w = t ? *t : mirror(u, h->normal);
-                p.reset(spawn_origin(h->point, h->normal, w), w);
+                p.reset(spawn_origin(*h, w), w);
                 continue;
             }
             if (bounce == 0 && !m_.opaque_first_hit_sticks) return false;
@@ -178,7 +178,7 @@ private:
                 p.stick(h->point, h->surface);
                 return true;
             }
-            p.reset(spawn_origin(h->point, h->normal, w), w);
+            p.reset(spawn_origin(*h, w), w);
         }
     }
 

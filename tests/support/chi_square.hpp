@@ -1,9 +1,11 @@
 #pragma once
 /// \file
-/// Test helpers for the statistical conformance tests: the chi-square survival function (from the
-/// regularised incomplete gamma function, written out here so the tests depend on nothing but the
-/// standard library), Pearson's test over cells with pooling of small expected counts, and the
-/// Sidak-corrected level of one test in a run. Used only by tests/.
+/// Test helpers for the statistical conformance tests: Pearson's test over cells with pooling of
+/// small expected counts, over the tail probabilities of photon/stats/distributions.hpp (the
+/// chi-square survival function from the regularised incomplete gamma function, the Sidak
+/// level). Used only by tests/.
+#include <photon/stats/distributions.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -15,53 +17,14 @@
 
 namespace photon::test {
 
-/// Regularised lower incomplete gamma P(a, x) by its power series (Numerical Recipes 6.2.5):
-/// converges fast for x < a + 1.
-[[nodiscard]] inline double gamma_p_series(double a, double x) {
-    double term = 1.0 / a, sum = term;
-    for (int n = 1; n < 100000; ++n) {
-        term *= x / (a + n);
-        sum += term;
-        if (std::fabs(term) < std::fabs(sum) * 1e-17) break;
-    }
-    return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
-}
+using stats::chi_square_survival;
+using stats::gamma_p_series;
+using stats::gamma_q;
+using stats::gamma_q_continued_fraction;
 
-/// Regularised upper incomplete gamma Q(a, x) by its continued fraction, evaluated with the
-/// modified Lentz method (Numerical Recipes 6.2.7): converges fast for x >= a + 1.
-[[nodiscard]] inline double gamma_q_continued_fraction(double a, double x) {
-    constexpr double tiny = 1e-300;
-    double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
-    for (int i = 1; i < 100000; ++i) {
-        const double an = -i * (i - a);
-        b += 2.0;
-        d = an * d + b;
-        if (std::fabs(d) < tiny) d = tiny;
-        c = b + an / c;
-        if (std::fabs(c) < tiny) c = tiny;
-        d = 1.0 / d;
-        const double delta = d * c;
-        h *= delta;
-        if (std::fabs(delta - 1.0) < 1e-16) break;
-    }
-    return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
-}
-
-/// Q(a, x) = 1 - P(a, x), a > 0, x >= 0, accurate in relative terms in the upper tail (tiny p).
-[[nodiscard]] inline double gamma_q(double a, double x) {
-    if (!(a > 0.0) || !(x >= 0.0)) return std::numeric_limits<double>::quiet_NaN();
-    if (x == 0.0) return 1.0;
-    if (x < a + 1.0) return 1.0 - gamma_p_series(a, x);
-    return gamma_q_continued_fraction(a, x);
-}
-
-/// P(X >= x) for X chi-square with `dof` degrees of freedom: Q(dof / 2, x / 2).
-[[nodiscard]] inline double chi_square_survival(double x, double dof) { return gamma_q(dof / 2.0, x / 2.0); }
-
-/// The level of each of m tests so that the chance that any of them rejects a true model is
-/// `family_alpha` (Sidak: 1 - (1 - alpha)^(1/m), exact for independent tests).
+/// The level of each of m tests of a run with family level `family_alpha` (Sidak).
 [[nodiscard]] inline double sidak_alpha(double family_alpha, int m) {
-    return -std::expm1(std::log1p(-family_alpha) / m);
+    return stats::sidak_alpha(family_alpha, static_cast<std::size_t>(m));
 }
 
 /// What Pearson's test found.

@@ -1,15 +1,16 @@
 #pragma once
 /// \file
-/// The statistics photon-check decides with, written out so the tool needs nothing beyond the
-/// standard library for them:
-/// - the chi-square survival function, from the regularised upper incomplete gamma function
-///   (power series below a + 1, Lentz's continued fraction above; Numerical Recipes 6.2);
+/// The statistics photon-check decides with (the tail probabilities are photon/stats/
+/// distributions.hpp's, shared with the conformance tests):
+/// - the chi-square survival function;
 /// - Pearson's two-sample chi-square test of homogeneity on a 2 x K table of counts, with the
 ///   categories whose expected count is under 5 pooled (in order) until every pooled category
 ///   reaches 5;
 /// - the large-sample two-sample test of equal means in 2-D (Hotelling's T^2 with unequal
 ///   covariances, referred to chi-square with 2 degrees of freedom);
 /// - a two-proportion z statistic, and the Sidak level of one test in a family.
+#include <photon/stats/distributions.hpp>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -18,46 +19,14 @@
 
 namespace photon::check {
 
-/// Q(a, x) = Gamma(a, x) / Gamma(a), a > 0, x >= 0; accurate in relative terms for tiny values.
-[[nodiscard]] inline double gamma_q(double a, double x) {
-    if (!(x > 0.0)) return 1.0;
-    const double log_prefix = -x + a * std::log(x) - std::lgamma(a);
-    if (x < a + 1.0) {
-        double term = 1.0 / a, sum = term;
-        for (int n = 1; n < 100000; ++n) {
-            term *= x / (a + n);
-            sum += term;
-            if (std::fabs(term) < std::fabs(sum) * 1e-16) break;
-        }
-        return std::fmax(0.0, 1.0 - sum * std::exp(log_prefix));
-    }
-    constexpr double tiny = 1e-300;
-    double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
-    for (int i = 1; i < 100000; ++i) {
-        const double an = -i * (i - a);
-        b += 2.0;
-        d = an * d + b;
-        if (std::fabs(d) < tiny) d = tiny;
-        c = b + an / c;
-        if (std::fabs(c) < tiny) c = tiny;
-        d = 1.0 / d;
-        const double delta = d * c;
-        h *= delta;
-        if (std::fabs(delta - 1.0) < 1e-15) break;
-    }
-    return std::exp(log_prefix) * h;
-}
-
 /// P(X > x) for X ~ chi-square with `dof` degrees of freedom.
-[[nodiscard]] inline double chi_square_sf(double x, double dof) { return gamma_q(dof / 2.0, x / 2.0); }
+[[nodiscard]] inline double chi_square_sf(double x, double dof) { return stats::chi_square_survival(x, dof); }
 
 /// The level of each of m tests so that the family's is alpha (Sidak).
-[[nodiscard]] inline double sidak(double alpha, std::size_t m) {
-    return m == 0 ? alpha : -std::expm1(std::log1p(-alpha) / double(m));
-}
+[[nodiscard]] inline double sidak(double alpha, std::size_t m) { return stats::sidak_alpha(alpha, m); }
 
 /// P(Z > z), Z standard normal.
-[[nodiscard]] inline double normal_sf(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }
+[[nodiscard]] inline double normal_sf(double z) { return stats::normal_survival(z); }
 
 /// The result of one test.
 struct test_outcome {
