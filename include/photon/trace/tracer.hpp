@@ -406,7 +406,11 @@ private:
             if (kept.size() < chunks) kept.resize(chunks);
             const std::uint64_t first = emitted;
             parallel_for(ends.size(), threads, chunk, [&](std::size_t begin, std::size_t end) {
-                std::vector<photon_t>& mine = kept[begin / chunk];
+                // Fill a local vector (the chunk's old buffer, for its capacity) and hand it back at
+                // the end: neighbouring chunks' vector headers share cache lines, and writing them
+                // at every stored photon from two threads would bounce those lines between cores.
+                std::vector<photon_t> mine;
+                mine.swap(kept[begin / chunk]);
                 mine.clear();
                 for (std::size_t j = begin; j < end; ++j) {
                     rng_type rng = rng_type::keyed(options_.seed, k, pass_bit | (first + j));
@@ -415,6 +419,7 @@ private:
                     ends[j] = e;
                     if (e == path_end::stored) mine.push_back(p);
                 }
+                kept[begin / chunk].swap(mine);
             });
             // Take the outcomes in index order, as the sequential loop would; drop what is past
             // the share's last photon.
