@@ -382,9 +382,10 @@ private:
         constexpr std::size_t chunk = 512;                          // indices a thread takes at a time
         constexpr std::size_t largest_batch = std::size_t(1) << 18; // 256 KB of outcomes
         // Outcome of each index of the batch; the photons that stuck, per chunk, in index order
-        // (only those are kept: most caustic photons are discarded).
+        // (only those are kept: most caustic photons are discarded); and each chunk's counts.
         std::vector<path_end> ends;
         std::vector<std::vector<photon_t>> kept;
+        std::vector<pass_stats> tallies;
         std::uint64_t emitted = 0; // photons taken, in index order; the next index is `emitted`
         while (batch.size() < share) {
             if (give_up(stats, source, share, batch.size(), emitted)) break;
@@ -404,6 +405,7 @@ private:
             ends.resize(static_cast<std::size_t>(size));
             const std::size_t chunks = (ends.size() + chunk - 1) / chunk;
             if (kept.size() < chunks) kept.resize(chunks);
+            tallies.assign(chunks, pass_stats{});
             const std::uint64_t first = emitted;
             parallel_for(ends.size(), threads, chunk, [&](std::size_t begin, std::size_t end) {
                 // Fill a local vector (the chunk's old buffer, for its capacity) and hand it back at
@@ -412,29 +414,48 @@ private:
                 std::vector<photon_t> mine;
                 mine.swap(kept[begin / chunk]);
                 mine.clear();
+                pass_stats tally;
                 for (std::size_t j = begin; j < end; ++j) {
                     rng_type rng = rng_type::keyed(options_.seed, k, pass_bit | (first + j));
                     photon_t p(source.location, directions_.emit(rng), flux_.emitted_power(source));
                     const path_end e = kind == photon_kind::caustic ? caustic(p, rng) : global(p, rng);
                     ends[j] = e;
+                    count(tally, e);
                     if (e == path_end::stored) mine.push_back(p);
                 }
                 kept[begin / chunk].swap(mine);
+                tallies[begin / chunk] = tally;
             });
             // Take the outcomes in index order, as the sequential loop would; drop what is past
-            // the share's last photon.
+            // the share's last photon. A chunk that cannot complete the share nor cross a give-up
+            // bound is taken whole; otherwise index by index.
             bool stopped = false;
-            std::size_t taken_in_chunk = 0;
-            for (std::size_t j = 0; j < ends.size(); ++j) {
-                if (j % chunk == 0) taken_in_chunk = 0;
-                if (batch.size() == share) break;
-                if (give_up(stats, source, share, batch.size(), emitted)) {
-                    stopped = true;
-                    break;
+            for (std::size_t c = 0; c < chunks && !stopped && batch.size() < share; ++c) {
+                const std::size_t begin = c * chunk, end = std::min(ends.size(), begin + chunk);
+                const std::uint64_t n = end - begin;
+                const std::vector<photon_t>& mine = kept[c];
+                if (batch.size() + mine.size() < share && emitted + n <= cap &&
+                    (!batch.empty() || emitted + n <= options_.give_up_after)) {
+                    const pass_stats& t = tallies[c];
+                    stats.escaped += t.escaped;
+                    stats.bounce_limit += t.bounce_limit;
+                    stats.opaque_first_hit += t.opaque_first_hit;
+                    stats.non_finite += t.non_finite;
+                    batch.insert(batch.end(), mine.begin(), mine.end());
+                    emitted += n;
+                    continue;
                 }
-                ++emitted;
-                count(stats, ends[j]);
-                if (ends[j] == path_end::stored) batch.push_back(kept[j / chunk][taken_in_chunk++]);
+                std::size_t taken = 0;
+                for (std::size_t j = begin; j < end; ++j) {
+                    if (batch.size() == share) break;
+                    if (give_up(stats, source, share, batch.size(), emitted)) {
+                        stopped = true;
+                        break;
+                    }
+                    ++emitted;
+                    count(stats, ends[j]);
+                    if (ends[j] == path_end::stored) batch.push_back(mine[taken++]);
+                }
             }
             if (stopped) break;
             report(kind, stats, stored_before + batch.size(), emitted);
