@@ -14,11 +14,16 @@ namespace photon {
     return z ^ (z >> 31);
 }
 
-/// The 64-bit key of photon `index` of light `light` in a run with `seed`. The tracer tags the
-/// global pass by setting the index's top bit, so the two passes never share a stream.
+/// The 64-bit key of photon `index` of light `light` in a run with `seed`: SplitMix64's output
+/// number `index` (mix64 of base + (index + 1) * golden) on a base hashed from (seed, light). The
+/// base does not depend on the index, so a loop over photons computes it once: one mix a photon.
+/// mix64 is a bijection, so within a light distinct indices have distinct keys. The tracer tags
+/// the global pass by setting the index's top bit, so the two passes never share a stream.
 [[nodiscard]] constexpr std::uint64_t stream_key(std::uint64_t seed, std::uint32_t light,
                                                  std::uint64_t index) noexcept {
-    return mix64(seed ^ mix64((std::uint64_t(light) << 40) ^ mix64(index)));
+    constexpr std::uint64_t golden = 0x9e3779b97f4a7c15ULL; // SplitMix64's increment
+    const std::uint64_t base = mix64(seed ^ mix64((std::uint64_t(light) << 40) ^ 0x5851f42d4c957f2dULL));
+    return mix64(base + (index + 1) * golden);
 }
 
 } // namespace photon
