@@ -291,15 +291,17 @@ int main(int argc, char** argv) {
     for (const auto& p : caustic.photons) points.push_back(p.position());
     std::printf("4. photon files: %zu caustic photons, written and read back\n", points.size());
     const auto lib_path = dir / "library.txt", raw_path = dir / "raw.txt";
-    const auto lib_write = bench::time_it(how.repeats, [&] {
-        photon::output_files files;
-        photon::positions_text text;
-        text.append(caustic.photons);
-        files.write(lib_path, text.view());
-        files.commit();
-    });
+    // Small and at the mercy of the page cache: more repeats, in turns.
     std::vector<char> raw_buffer;
-    const auto raw_w = bench::time_it(how.repeats, [&] { raw_write(points, raw_path, raw_buffer); });
+    const auto writes = bench::time_interleaved(5 * how.repeats, {[&] { raw_write(points, raw_path, raw_buffer); },
+                                                                  [&] {
+                                                                      photon::output_files files;
+                                                                      photon::positions_text text;
+                                                                      text.append(caustic.photons);
+                                                                      files.write(lib_path, text.view());
+                                                                      files.commit();
+                                                                  }});
+    const auto& [raw_w, lib_write] = std::tie(writes[0], writes[1]);
     const bool same_bytes = read_bytes(lib_path) == read_bytes(raw_path);
     const double mb = double(std::filesystem::file_size(raw_path)) / 1e6;
     const auto per_mb = [&](const bench::timing& t) { return fmt("%.0f MB/s", mb / t.best()); };
@@ -308,8 +310,9 @@ int main(int argc, char** argv) {
         fmt("%.2fx the raw write (target <= 1.2)", lib_write.best() / raw_w.best()) +
             (same_bytes ? ", same bytes" : ", BYTES DIFFER"));
     std::vector<photon::dvec3> lib_points, raw_points;
-    const auto raw_r = bench::time_it(how.repeats, [&] { raw_points = raw_read(raw_path); });
-    const auto lib_r = bench::time_it(how.repeats, [&] { lib_points = photon::read_positions(lib_path); });
+    const auto reads = bench::time_interleaved(5 * how.repeats, {[&] { raw_points = raw_read(raw_path); },
+                                                                 [&] { lib_points = photon::read_positions(lib_path); }});
+    const auto& [raw_r, lib_r] = std::tie(reads[0], reads[1]);
     row("raw fread + from_chars", raw_r, per_mb(raw_r), "1 (reference)");
     row("read_positions (checked, positioned errors)", lib_r, per_mb(lib_r),
         fmt("%.2fx the raw read", lib_r.best() / raw_r.best()) +
