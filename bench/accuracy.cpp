@@ -24,7 +24,13 @@
 
 namespace {
 
-__extension__ typedef __float128 quad;
+#if defined(__SIZEOF_FLOAT128__)
+__extension__ typedef __float128 quad; // 113-bit significand (software arithmetic in GCC and Clang)
+constexpr const char* quad_name = "__float128";
+#else
+typedef long double quad; // where __float128 is missing: x87's 64-bit significand, or double
+constexpr const char* quad_name = "long double";
+#endif
 
 quad quad_sqrt(quad v) {
     if (!(v > 0)) return 0;
@@ -285,7 +291,7 @@ int main(int argc, char** argv) {
         rows.push_back(measure_intersection<double, photon::naive_quadratic>("double naive", set, scene, rays, exact));
         rows.push_back(
             measure_intersection<double, photon::robust_quadratic>("double robust (default)", set, scene, rays, exact));
-        std::printf("%s: %zu rays\n", set.c_str(), rays.size());
+        std::printf("%s: %zu rays, exact answers in %s\n", set.c_str(), rays.size(), quad_name);
     }
     {
         std::ofstream csv(out / "intersection.csv");
