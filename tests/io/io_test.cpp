@@ -45,6 +45,7 @@ TEST_CASE("a malformed photon line is named by file, line and column", "[io]") {
         return std::string("no error");
     };
     CHECK(message("1 2 3\n4 5 x\n") == "p.txt:2:5: expected a number for z, got 'x'");
+    CHECK(message("+1 2 +-3\n") == "p.txt:1:6: expected a number for z, got '+-3'"); // "+1" is 1; "+-3" no number
     CHECK(message("1 2 3\n4 5\n") == "p.txt:2:4: expected 3 numbers 'x y z', got 2");
     CHECK(message("1 2 3\n\n") == "p.txt:2:1: expected 3 numbers 'x y z', got 0 (empty line)");
     CHECK(message("1 2 3 4\n") == "p.txt:1:7: expected the end of the line after 'x y z', got '4'");

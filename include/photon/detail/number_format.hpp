@@ -41,11 +41,15 @@ private:
     std::vector<char> bytes_;
 };
 
-/// Parses the whole of `text` as a number (a leading '+' allowed). False if it is not one.
+/// Parses the whole of `text` as a number (one leading '+' allowed, as the scene reader allows
+/// it, but not `+-` or `++`). False if it is not one or does not fit V.
 template <class V>
     requires std::floating_point<V> || std::integral<V>
 [[nodiscard]] bool parse_number(std::string_view text, V& out) noexcept {
-    if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+    if (!text.empty() && text.front() == '+') {
+        text.remove_prefix(1);
+        if (!text.empty() && (text.front() == '+' || text.front() == '-')) return false;
+    }
     if (text.empty()) return false;
     const auto result = std::from_chars(text.data(), text.data() + text.size(), out);
     return result.ec == std::errc{} && result.ptr == text.data() + text.size();
