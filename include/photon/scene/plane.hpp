@@ -28,10 +28,21 @@ struct basic_plane {
     /// The hit with t_min < t < t_max, if any.
     [[nodiscard]] std::optional<surface_hit<T>> intersect(const basic_ray<T>& ray, T t_min,
                                                           T t_max) const noexcept {
+        if (const auto t = hit_distance(ray, t_min, t_max)) return hit_at(ray, *t);
+        return std::nullopt;
+    }
+
+    /// The t of the hit with t_min < t < t_max, if any (the cheap half of `intersect`).
+    [[nodiscard]] std::optional<T> hit_distance(const basic_ray<T>& ray, T t_min, T t_max) const noexcept {
         const T denominator = glm::dot(normal, ray.direction());
         if (denominator == T(0)) return std::nullopt; // parallel: no single hit
         const T t = (distance - glm::dot(normal, ray.origin())) / denominator;
         if (!(t > t_min) || !(t < t_max)) return std::nullopt;
+        return t;
+    }
+
+    /// The hit at a t that `hit_distance` returned.
+    [[nodiscard]] surface_hit<T> hit_at(const basic_ray<T>& ray, T t) const noexcept {
         vec3<T> p = ray.at(t);
         p -= (glm::dot(normal, p) - distance) * normal; // back onto the plane: undoes o + t d's rounding
         return surface_hit<T>{t, p, normal, T(0)}; // p's rounding is relative to |p| (|distance| <= |p|)

@@ -64,25 +64,39 @@ public:
         return surface;
     }
 
-    /// The nearest hit with t_min < t < t_max over every object.
+    /// The nearest hit with t_min < t < t_max over every object. Shapes that split their hit
+    /// (`split_hit_shape`: spheres, planes) are tested for t alone and only the winner's hit is
+    /// built; others report whole hits.
     [[nodiscard]] std::optional<hit_type>
     closest_hit(const ray_type& ray, scalar t_min = scalar(0),
                 scalar t_max = std::numeric_limits<scalar>::infinity()) const noexcept {
-        std::optional<hit_type> best;
+        std::optional<hit_type> best;       // the winner so far, when it reported a whole hit
+        const void* split_winner = nullptr; // the winner so far, when it reported only its t
+        hit_type (*build)(const void*, const ray_type&, scalar) = nullptr;
         std::apply(
             [&](const auto&... kinds) {
                 (
                     [&](const auto& entries) {
+                        using entry_type = typename std::decay_t<decltype(entries)>::value_type;
+                        using S = decltype(entry_type::shape);
                         for (const auto& e : entries) {
-                            if (auto h = e.shape.intersect(ray, t_min, t_max)) {
+                            if constexpr (split_hit_shape<S>) {
+                                if (const auto t = e.shape.hit_distance(ray, t_min, t_max)) {
+                                    t_max = *t;
+                                    split_winner = &e;
+                                    build = &build_split_hit<S>;
+                                }
+                            } else if (auto h = e.shape.intersect(ray, t_min, t_max)) {
                                 t_max = h->t;
                                 best = hit_type{*h, e.surface};
+                                split_winner = nullptr;
                             }
                         }
                     }(kinds),
                     ...);
             },
             shapes_);
+        if (split_winner) return build(split_winner, ray, t_max);
         return best;
     }
 
@@ -124,6 +138,12 @@ private:
         S shape;
         std::uint32_t surface;
     };
+
+    template <class S>
+    static hit_type build_split_hit(const void* winner, const ray_type& ray, scalar t) noexcept {
+        const auto& e = *static_cast<const entry<S>*>(winner);
+        return hit_type{e.shape.hit_at(ray, t), e.surface};
+    }
 
     template <class Entries, class F>
     static void for_entries(const Entries& entries, F& f) {

@@ -31,6 +31,13 @@ struct basic_sphere {
     /// The nearest hit with t_min < t < t_max, if any.
     [[nodiscard]] std::optional<surface_hit<T>> intersect(const basic_ray<T>& ray, T t_min,
                                                           T t_max) const noexcept {
+        if (const auto t = hit_distance(ray, t_min, t_max)) return hit_at(ray, *t);
+        return std::nullopt;
+    }
+
+    /// The t of the nearest hit with t_min < t < t_max, if any: the cheap half of `intersect`,
+    /// which the scene's closest-hit loop runs on every sphere.
+    [[nodiscard]] std::optional<T> hit_distance(const basic_ray<T>& ray, T t_min, T t_max) const noexcept {
         const vec3<T> f = ray.origin() - center;
         const vec3<T>& d = ray.direction();
         const T a = glm::dot(d, d);
@@ -59,11 +66,16 @@ struct basic_sphere {
         T t = t0;
         if (!(t > t_min)) t = t1;
         if (!(t > t_min) || !(t < t_max)) return std::nullopt;
+        return t;
+    }
+
+    /// The hit at a t that `hit_distance` returned: point, outward normal, error scale.
+    [[nodiscard]] surface_hit<T> hit_at(const basic_ray<T>& ray, T t) const noexcept {
         vec3<T> p = ray.at(t);
         vec3<T> n = p - center;
         const T length = glm::length(n);
-        if (!(length > T(0))) return std::nullopt;
-        n /= length;
+        // p == centre only when the radius is below the centre's rounding: face the ray.
+        n = length > T(0) ? n / length : -glm::normalize(ray.direction());
         if constexpr (!std::is_same_v<Algorithm, naive_quadratic>) p = center + radius * n;
         // p = o + t d (naive) or c + r n (robust): rounded relative to |c| + r, not to |p|.
         return surface_hit<T>{t, p, n, max_abs_component(center) + radius};
