@@ -57,3 +57,42 @@ TEST_CASE("make_scene rejects a mesh block for a scene type without meshes", "[b
               "meshy.txt:3:3: this program's scene type has no 'mesh' primitive for object 'bunny'");
     }
 }
+
+namespace {
+/// A plane that reports only whole hits (no hit_distance / hit_at), like a mesh.
+struct whole_hit_plane {
+    using scalar = double;
+    photon::plane plane;
+    [[nodiscard]] std::optional<photon::surface_hit<double>> intersect(const photon::ray_t& r, double t_min,
+                                                                       double t_max) const noexcept {
+        return plane.intersect(r, t_min, t_max);
+    }
+};
+} // namespace
+
+TEST_CASE("closest_hit picks the nearest of split and whole hits, in either order", "[scene]") {
+    static_assert(photon::split_hit_shape<photon::sphere> && photon::split_hit_shape<photon::plane>);
+    static_assert(!photon::split_hit_shape<whole_hit_plane>);
+    // A sphere of radius 1 at z = -5 and a plane z = -z0, in both tuple orders.
+    for (double z0 : {2.0, 8.0}) {
+        INFO("plane at z = -" << z0);
+        photon::scene<photon::sphere, whole_hit_plane> a;
+        photon::scene<whole_hit_plane, photon::sphere> b;
+        const whole_hit_plane wall{photon::plane::through({0, 0, -z0}, {0, 0, 1})};
+        a.add(photon::sphere{{0, 0, -5}, 1}, 0);
+        a.add(wall, 0);
+        b.add(wall, 0);
+        b.add(photon::sphere{{0, 0, -5}, 1}, 0);
+        const photon::ray_t r({0, 0, 0}, {0, 0, -1});
+        const auto ha = a.closest_hit(r), hb = b.closest_hit(r);
+        REQUIRE(ha);
+        REQUIRE(hb);
+        const double nearest = std::min(z0, 4.0);
+        CHECK(ha->t == Approx(nearest));
+        CHECK(hb->t == Approx(nearest));
+        CHECK(ha->surface == (z0 < 4.0 ? 1u : 0u)); // a: the sphere was added first
+        CHECK(hb->surface == (z0 < 4.0 ? 0u : 1u));
+        CHECK(ha->point.z == Approx(-nearest));
+        CHECK(hb->normal.z == Approx(1.0)); // the plane's normal and the sphere's near side alike
+    }
+}
