@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -136,5 +137,17 @@ TEST_CASE("output_files replaces earlier files, and refuses a folder in the way 
         ++entries;
     }
     CHECK(entries == 3); // a.txt, b.txt, the c.txt folder: no temporaries left
+    std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("read_positions reads a file that cannot seek, such as a pipe", "[io]") {
+    const auto dir = fresh_dir("fifo");
+    const auto fifo = dir / "photons.fifo";
+    REQUIRE(std::system(("mkfifo " + fifo.string()).c_str()) == 0);
+    // A writer in the background; the read below opens the other end.
+    REQUIRE(std::system(("printf '1 2 3\\n4 5 6\\n' > " + fifo.string() + " &").c_str()) == 0);
+    const auto back = photon::read_positions(fifo);
+    REQUIRE(back.size() == 2);
+    CHECK(back[1] == dvec3(4, 5, 6));
     std::filesystem::remove_all(dir);
 }

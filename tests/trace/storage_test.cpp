@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <limits>
 #include <sstream>
@@ -106,4 +107,14 @@ TEST_CASE("contiguous_storage keeps photons side by side", "[storage]") {
     s.push_back(photon_t({2, 0, 0}, {0, 1, 0}));
     CHECK(&s.photons()[1] == &s.photons()[0] + 1);
     CHECK(s[1].position().x == 2.0);
+}
+
+TEST_CASE("pointer_storage's iterators work with the standard algorithms", "[storage]") {
+    photon::pointer_storage s;
+    for (int i = 0; i < 5; ++i) s.push_back(photon_t({double(i), 0, 0}, {0, 1, 0}));
+    const std::vector<photon_t> copied(s.begin(), s.end());
+    REQUIRE(copied.size() == 5);
+    CHECK(copied[3].position().x == 3.0);
+    CHECK(std::distance(s.begin(), s.end()) == 5);
+    CHECK(std::find_if(s.begin(), s.end(), [](const photon_t& p) { return p.position().x == 4.0; })->position().x == 4.0);
 }

@@ -94,15 +94,6 @@ private:
     std::size_t capacity_ = 0;
 };
 
-/// Appends `x y z\n` for every photon of `photons` (any range of objects with `position()`).
-template <class Photons>
-void format_positions(const Photons& photons, detail::char_buffer& out) {
-    for (const auto& p : photons) {
-        const auto& x = p.position();
-        out.number(x.x).put(' ').number(x.y).put(' ').number(x.z).put('\n');
-    }
-}
-
 /// Writes `x y z` lines to a stream.
 template <class Photons>
 void write_positions(std::ostream& out, const Photons& photons) {
@@ -163,15 +154,19 @@ void write_positions(std::ostream& out, const Photons& photons) {
 
 /// Reads a photon file. Throws `parse_error` on a malformed line or an unreadable file.
 [[nodiscard]] inline std::vector<dvec3> read_positions(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    std::ifstream in(path, std::ios::binary);
     if (!in) throw parse_error({path.string(), 0, 0}, "cannot open photon file");
+    in.seekg(0, std::ios::end);
     const std::streamoff size = in.tellg();
     std::string text;
-    if (size > 0) {
+    if (size >= 0) {
         text.resize(static_cast<std::size_t>(size));
         in.seekg(0);
         in.read(text.data(), static_cast<std::streamsize>(size));
         text.resize(static_cast<std::size_t>(in.gcount()));
+    } else { // not seekable (a pipe, /dev/stdin): read it as it comes
+        in.clear();
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
     if (in.bad()) throw parse_error({path.string(), 0, 0}, "cannot read photon file");
     return parse_positions(text, path.string());

@@ -54,7 +54,7 @@ public:
     /// Iterates the photons through the pointers.
     class const_iterator {
     public:
-        using iterator_category = std::random_access_iterator_tag;
+        using iterator_category = std::forward_iterator_tag;
         using value_type = photon_t;
         using difference_type = std::ptrdiff_t;
         using pointer = const photon_t*;
@@ -74,7 +74,9 @@ public:
 
     pointer_storage() = default;
     pointer_storage(const pointer_storage& other) : owned_(other.owned_) { relink(); }
-    pointer_storage(pointer_storage&&) noexcept = default; // a deque's move keeps its elements in place
+    // A deque's move keeps its elements in place, so the pointers stay valid; libstdc++'s deque
+    // move constructor allocates, so neither move is noexcept.
+    pointer_storage(pointer_storage&&) = default;
     pointer_storage& operator=(const pointer_storage& other) {
         if (this != &other) {
             owned_ = other.owned_;
@@ -82,7 +84,7 @@ public:
         }
         return *this;
     }
-    pointer_storage& operator=(pointer_storage&&) noexcept = default;
+    pointer_storage& operator=(pointer_storage&&) = default;
     ~pointer_storage() = default;
 
     void push_back(const photon_t& p) {

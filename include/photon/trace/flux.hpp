@@ -8,6 +8,7 @@
 ///   survival probability at each bounce (so the roulette stays unbiased).
 #include <photon/math/vec.hpp>
 #include <photon/scene/material.hpp>
+#include <photon/trace/photon.hpp>
 
 #include <algorithm>
 #include <concepts>
@@ -54,7 +55,7 @@ concept flux_policy = requires(const F& f, const std::vector<light>& lights, std
 
 /// The spec's flux: equal shares, constant power.
 struct spec_flux {
-    double power = 100.0;
+    double power = basic_photon<double>::spec_power;
 
     [[nodiscard]] std::vector<std::size_t> shares(const std::vector<light>& lights, std::size_t n) const {
         return proportional_shares(std::vector<double>(lights.size(), 1.0), n);

@@ -209,7 +209,7 @@ public:
     /// Traces one caustic photon from its current position and direction, drawing from rng,
     /// starting at `bounce`. On `path_end::stored` the photon has stuck.
     [[nodiscard]] path_end caustic(photon_t& p, rng_type& rng, int bounce = 0) const {
-        (void)rng; // the spec's caustic path draws no random number; a Fresnel policy would
+        (void)rng; // no caustic path draws a random number (refraction policies take none)
         for (;; ++bounce) {
             if (bounce > options_.max_bounce) return path_end::bounce_limit;
             const auto h = scene_->closest_hit(p);
@@ -396,8 +396,10 @@ private:
                 const double rate = emitted > 0 && !batch.empty() ? double(batch.size()) / double(emitted) : 0.0;
                 const double wanted = rate > 0.0 ? double(missing) / rate * 1.05 + double(chunk)
                                                  : double(std::max<std::uint64_t>(missing, 4096));
+                // At least a chunk a thread, at most largest_batch unless the threads need more.
+                const double least = double(chunk * threads);
                 size = static_cast<std::uint64_t>(
-                    std::clamp(wanted, double(chunk * threads), double(largest_batch)));
+                    std::clamp(wanted, least, std::max(least, double(largest_batch))));
             }
             size = std::min(size, cap - emitted);
             if (batch.empty() && emitted < options_.give_up_after)
