@@ -132,7 +132,7 @@ TEST_CASE("photons that hit nothing escape", "[tracer]") {
     // Uniform emission: half the directions go up and escape. 3-sigma band of a binomial(n, 1/2):
     // a two-sided level of 0.27% with this fixed seed (a sanity check outside the conformance
     // plan's family; tests/conformance tests the sampler's law itself). A sampler that sent even
-    // 53% of photons up would leave the band (3 sigma is ~1.6% of n here).
+    // 53% of photons up would leave the band (n is ~4,000 emitted: 3 sigma is ~2.4% of n).
     const double n = double(r.stats.emitted);
     CHECK(std::abs(double(r.stats.escaped) - n / 2) < 3 * std::sqrt(n / 4));
 }
