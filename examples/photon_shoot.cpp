@@ -4,7 +4,7 @@
 // Exit status: 0 done, 2 bad scene or argument (nothing written), 1 any other failure.
 // --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
 // on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
-#include <photon/detail/progress.hpp>
+#include <photon/core/progress.hpp>
 #include <photon/photon.hpp>
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
@@ -78,7 +78,7 @@ int run(const scene_type& scene, const settings& how) {
                                         : how.streams == "sequential" ? photon::stream_mode::sequential
                                                                       : photon::stream_mode::automatic;
     // The bar goes to stderr only when it is a terminal, and shows only after a second.
-    photon::detail::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
+    photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
     photon::photon_tracer<scene_type, Bundle> tracer(
         scene, {.seed = how.seed,
                 .max_bounce = how.max_bounce,

@@ -1,7 +1,7 @@
 // Photons and their storage: copy and assignment, exact stream round trip, and the spec's vector
 // of pointers owning nothing by hand.
-#include <photon/store/storage.hpp>
 #include <photon/random/pcg32.hpp>
+#include <photon/store/storage.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -2,8 +2,8 @@
 // the readable report. See check.hpp for what is decided how.
 #include "check.hpp"
 
+#include <photon/core/parse_error.hpp>
 #include <photon/scene/build.hpp>
-#include <photon/scene/parse_error.hpp>
 #include <photon/trace/tracer.hpp>
 
 #include <algorithm>

@@ -2,7 +2,7 @@
 // includes CGAL.
 #include "surfaces.hpp"
 
-#include <photon/scene/parse_error.hpp>
+#include <photon/core/parse_error.hpp>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 

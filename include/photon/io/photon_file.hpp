@@ -5,10 +5,10 @@
 /// one buffer (`positions_text`, optionally on several threads: the bytes do not depend on it) and
 /// writes it at once; reading parses with `std::from_chars` and reports a malformed line as
 /// `FILE:LINE:COLUMN: message`. docs/performance.md compares both with raw to_chars/from_chars loops.
+#include <photon/core/parallel.hpp>
+#include <photon/core/parse_error.hpp>
 #include <photon/detail/number_format.hpp>
 #include <photon/math/vec.hpp>
-#include <photon/scene/parse_error.hpp>
-#include <photon/trace/parallel.hpp>
 
 #include <algorithm>
 #include <charconv>

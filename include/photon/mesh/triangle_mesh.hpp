@@ -20,6 +20,7 @@
 #include <photon/mesh/indexed_mesh.hpp>
 #include <photon/mesh/triangle.hpp>
 #include <photon/scene/hit.hpp>
+#include <photon/scene/shape.hpp>
 
 #include <algorithm>
 #include <cstdint>

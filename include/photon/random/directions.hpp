@@ -5,7 +5,8 @@
 /// away from the point it starts at. `normal` is the unit geometric normal at the bounce,
 /// `incoming` the unit direction the photon arrived with.
 #include <photon/math/vec.hpp>
-#include <photon/random/concepts.hpp>
+#include <photon/random/direction_sampler.hpp>
+#include <photon/random/uniform_random_source.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -63,13 +64,6 @@ template <uniform_random_source Rng>
     const double z = std::sqrt(std::max(0.0, 1.0 - x * x - y * y));
     return glm::normalize(frame::around(n).to_world({x, y, z}));
 }
-
-/// A direction-sampling policy.
-template <class D, class Rng>
-concept direction_sampler = requires(const D& d, Rng& rng, const dvec3& v) {
-    { d.emit(rng) } -> std::same_as<dvec3>;
-    { d.diffuse(rng, v, v) } -> std::same_as<dvec3>;
-};
 
 /// Spec: the assignment's routine, normalised, for emission and for diffuse bounces alike (not
 /// oriented: half the diffuse directions go into the surface).

@@ -12,8 +12,8 @@
 /// millions of photons thousands of shared streams (the birthday bound), and `srand`'s 310 discarded
 /// outputs would cost more than tracing the photon. A keyed run is therefore a different sample
 /// from the one `srand(seed)` sequence, with the same distribution.
-#include <photon/random/concepts.hpp>
 #include <photon/random/keys.hpp>
+#include <photon/random/uniform_random_source.hpp>
 
 #include <array>
 #include <cstdint>

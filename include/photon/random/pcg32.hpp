@@ -3,8 +3,8 @@
 /// `pcg32`: O'Neill's PCG XSH RR 64/32 generator (a 64-bit LCG with a permuted 32-bit output),
 /// the physical bundle's RNG. `keyed(seed, light, index)` picks the generator's stream from a hash
 /// of the key, so every photon owns an independent sequence.
-#include <photon/random/concepts.hpp>
 #include <photon/random/keys.hpp>
+#include <photon/random/uniform_random_source.hpp>
 
 #include <cstdint>
 

@@ -3,8 +3,8 @@
 /// From a `scene_description` to a traceable `scene<Shapes...>`. Each primitive kind says how it
 /// is built from its block through `shape_loader<S>` (spheres and planes here; meshes in
 /// `photon/mesh/`). An object whose kind the scene type lacks is an error at its block.
+#include <photon/core/parse_error.hpp>
 #include <photon/scene/description.hpp>
-#include <photon/scene/parse_error.hpp>
 #include <photon/scene/plane.hpp>
 #include <photon/scene/scene.hpp>
 #include <photon/scene/sphere.hpp>

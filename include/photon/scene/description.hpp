@@ -4,10 +4,10 @@
 /// Names are resolved (every object's material exists) and values are checked; each item keeps
 /// the position of its block so that later stages (loading a mesh file, a scene type that lacks a
 /// primitive kind) can still report `file:line:column`.
+#include <photon/core/parse_error.hpp>
 #include <photon/math/vec.hpp>
 #include <photon/scene/camera.hpp>
 #include <photon/scene/material.hpp>
-#include <photon/scene/parse_error.hpp>
 
 #include <cstddef>
 #include <string>

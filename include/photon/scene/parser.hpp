@@ -14,9 +14,9 @@
 /// Every error is a `parse_error` at the offending token (or, for "missing" errors, at the block or
 /// at the end of the text), with a message that says what was expected. Names live in four
 /// namespaces: materials, objects (sphere, plane and mesh together), lights, cameras.
+#include <photon/core/parse_error.hpp>
 #include <photon/detail/scene_lexer.hpp>
 #include <photon/scene/description.hpp>
-#include <photon/scene/parse_error.hpp>
 
 #include <cerrno>
 #include <cmath>

@@ -6,6 +6,7 @@
 #include <photon/scene/camera.hpp>
 #include <photon/scene/hit.hpp>
 #include <photon/scene/material.hpp>
+#include <photon/scene/shape.hpp>
 
 #include <cstdint>
 #include <limits>

@@ -6,7 +6,8 @@
 ///   pointers stay valid as photons are added;
 /// - `contiguous_storage` (physical): a plain `std::vector<photon_t>`.
 /// Both are read with `size()`, `operator[]` and range-for, yielding `const photon_t&`.
-#include <photon/trace/photon.hpp>
+#include <photon/core/photon.hpp>
+#include <photon/store/photon_storage.hpp>
 
 #include <concepts>
 #include <cstddef>
@@ -15,19 +16,6 @@
 #include <vector>
 
 namespace photon {
-
-/// A photon storage policy.
-template <class S>
-concept photon_storage = std::default_initializable<S> && std::copyable<S> &&
-                         requires(S& s, const S& cs, const photon_t& p, std::size_t i) {
-                             s.push_back(p);
-                             s.reserve(i);
-                             s.clear();
-                             { cs.size() } -> std::same_as<std::size_t>;
-                             { cs[i] } -> std::same_as<const photon_t&>;
-                             { *cs.begin() } -> std::same_as<const photon_t&>;
-                             cs.end();
-                         };
 
 /// The physical bundle's storage: photons side by side in one vector.
 class contiguous_storage {

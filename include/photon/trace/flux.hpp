@@ -6,9 +6,10 @@
 /// - `physical_flux`: N shared in proportion to each light's power (the sum of its emissivity);
 ///   a photon carries light power / photons emitted by that light, times surface colour over
 ///   survival probability at each bounce (so the roulette stays unbiased).
+#include <photon/core/photon.hpp>
 #include <photon/math/vec.hpp>
 #include <photon/scene/material.hpp>
-#include <photon/trace/photon.hpp>
+#include <photon/trace/flux_policy.hpp>
 
 #include <algorithm>
 #include <concepts>
@@ -18,18 +19,6 @@
 #include <vector>
 
 namespace photon {
-
-/// A flux policy.
-template <class F>
-concept flux_policy = requires(const F& f, const std::vector<light>& lights, std::size_t n,
-                               const light& l, const material& m, const dvec3& power,
-                               std::uint64_t emitted) {
-    { f.shares(lights, n) } -> std::same_as<std::vector<std::size_t>>;
-    { f.emitted_power(l) } -> std::same_as<dvec3>;
-    { f.after_diffuse(power, m) } -> std::same_as<dvec3>;
-    { f.after_specular(power, m) } -> std::same_as<dvec3>;
-    { f.finish(power, emitted) } -> std::same_as<dvec3>;
-};
 
 /// n split into `weights.size()` parts in proportion to the weights, by largest remainder (the
 /// parts add up to n; equal weights give n / L each, the first n % L one more).

@@ -6,17 +6,12 @@
 /// when dot(u, normal) < 0 and leaves otherwise. Returns the new unit direction, or
 /// `std::nullopt` on total internal reflection (the tracer then mirrors the photon).
 #include <photon/math/optics.hpp>
+#include <photon/trace/refraction_policy.hpp>
 
 #include <concepts>
 #include <optional>
 
 namespace photon {
-
-/// A refraction convention.
-template <class R>
-concept refraction_policy = requires(const R& r, const dvec3& v, double ior) {
-    { r.transmit(v, v, ior) } -> std::same_as<std::optional<dvec3>>;
-};
 
 /// The course's fixed index of the medium outside every object (n1).
 inline constexpr double course_outside_index = 1.000293;

@@ -28,11 +28,13 @@
 ///   one. Ask for `keyed` explicitly to get that same keyed sample on one thread. The physical
 ///   bundle (pcg32) is keyed in every case. `pass_stats::streams` says which mode ran.
 /// The give-up bounds count emitted photons by index in both modes, so they hold as before.
+#include <photon/core/parallel.hpp>
+#include <photon/core/photon.hpp>
 #include <photon/math/optics.hpp>
-#include <photon/scene/scene.hpp>
+#include <photon/scene/hit.hpp>
+#include <photon/scene/material.hpp>
+#include <photon/scene/traceable_scene.hpp>
 #include <photon/trace/bundles.hpp>
-#include <photon/trace/parallel.hpp>
-#include <photon/trace/photon.hpp>
 
 #include <algorithm>
 #include <cstddef>
@@ -44,18 +46,6 @@
 #include <vector>
 
 namespace photon {
-
-/// What the tracer needs of a scene.
-template <class S>
-concept traceable_scene = requires(const S& s, const ray_t& r, const typename S::hit_type& h) {
-    { s.closest_hit(r) } -> std::same_as<std::optional<typename S::hit_type>>;
-    { s.material_at(h) } -> std::same_as<const material&>;
-    { s.lights() } -> std::same_as<const std::vector<light>&>;
-    { s.has_transmissive() } -> std::same_as<bool>;
-    { h.point } -> std::convertible_to<dvec3>;
-    { h.normal } -> std::convertible_to<dvec3>;
-    { h.surface } -> std::convertible_to<std::uint32_t>;
-};
 
 /// The two kinds of photon.
 enum class photon_kind { caustic, global };

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-namespace photon::detail {
+namespace photon {
 
 /// A progress bar on a C stream.
 class progress_bar {
@@ -56,4 +56,4 @@ private:
     bool drawn_ = false;
 };
 
-} // namespace photon::detail
+} // namespace photon
