@@ -1,0 +1,2 @@
+#include <photon/detail/number_format.hpp>
+int main() {}
