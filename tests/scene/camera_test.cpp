@@ -37,3 +37,43 @@ TEST_CASE("points not in front of the eye do not project", "[camera]") {
     CHECK_FALSE(c.project(dvec3(4, 3, 7)).has_value());  // behind it
     CHECK(c.project(dvec3(4, 3, 5.9)).has_value());      // between the eye and the image plane
 }
+
+TEST_CASE("the camera ray through a pixel's centre projects back to that pixel", "[camera][rays]") {
+    photon::camera c; // airball's
+    c.width = 64;
+    c.height = 48;
+    const int i = GENERATE(0, 1, 31, 63);
+    const int j = GENERATE(0, 20, 47);
+    const double t = GENERATE(0.5, 3.0, 40.0); // between the eye and the image plane, and beyond it
+    INFO("pixel (" << i << ", " << j << "), t = " << t);
+    const photon::ray_t r = c.pixel_ray(i, j, 0.5, 0.5);
+    CHECK(r.origin() == c.viewpoint);
+    CHECK(glm::length(r.direction()) == Approx(1.0).margin(1e-15));
+    CHECK(r.direction().z < 0.0); // the eye looks toward -z
+    const auto q = c.project(r.origin() + t * r.direction());
+    REQUIRE(q.has_value());
+    CHECK(q->column == Approx(double(i)).margin(1e-9));
+    CHECK(q->row == Approx(double(c.height - 1 - j)).margin(1e-9)); // row 0 on top: j = H-1
+}
+
+TEST_CASE("a jittered camera ray stays inside its pixel's square", "[camera][rays]") {
+    photon::camera c;
+    c.width = 64;
+    c.height = 48;
+    // (u, v) at the corners and inside: the ray lands at (i + u - 1/2, j + v - 1/2) exactly, so a
+    // pixel's rays cover its square and no other pixel's (a ray landing a pixel off would show here).
+    const double u = GENERATE(0.0, 0.25, 0.999);
+    const double v = GENERATE(0.0, 0.6, 0.999);
+    const int i = 10, j = 7;
+    const photon::ray_t r = c.pixel_ray(i, j, u, v);
+    const auto q = c.project(r.origin() + 2.0 * r.direction());
+    REQUIRE(q.has_value());
+    CHECK(q->column == Approx(i + u - 0.5).margin(1e-9));
+    CHECK(q->row == Approx(c.height - 1 - (j + v - 0.5)).margin(1e-9));
+    // Inside the square [i - 1/2, i + 1/2) x [j - 1/2, j + 1/2) (its lower edges within rounding).
+    const double film_j = c.height - 1 - q->row;
+    CHECK(q->column >= i - 0.5 - 1e-9);
+    CHECK(q->column < i + 0.5);
+    CHECK(film_j >= j - 0.5 - 1e-9);
+    CHECK(film_j < j + 0.5);
+}

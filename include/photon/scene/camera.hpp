@@ -3,6 +3,11 @@
 /// The course camera: the image plane is z = 0, pixel (i, j) is the world point
 /// (i/(W-1)*WW, j/(H-1)*WH, 0), the eye is at `viewpoint`, and row j = H-1 is the top row of a
 /// written image. Unset values default to the airball camera (640x480 over 8x6, eye at (4,3,6)).
+/// Camera rays (rendering-notes, "Units, lights, camera"): a pinhole at `viewpoint`; the ray of
+/// film position (i, j) (pixel units, j up from the bottom row) goes from the eye through
+/// `pixel_point(i, j)`; pixel (i, j) covers i +- 1/2, j +- 1/2, so `pixel_ray(i, j, u, v)` with
+/// (u, v) uniform in [0, 1)^2 samples its square. A ray's direction is a unit vector away from the eye.
+#include <photon/math/ray.hpp>
 #include <photon/math/vec.hpp>
 
 #include <optional>
@@ -29,6 +34,16 @@ struct camera {
     /// The world point of pixel (i, j) on the image plane (j counts up from the bottom row).
     [[nodiscard]] dvec3 pixel_point(double i, double j) const noexcept {
         return {i / (width - 1) * world_width, j / (height - 1) * world_height, 0.0};
+    }
+
+    /// The ray from the eye through film position (i, j) (pixel units; need not be whole).
+    [[nodiscard]] ray_t ray_through(double i, double j) const noexcept {
+        return ray_t(viewpoint, glm::normalize(pixel_point(i, j) - viewpoint));
+    }
+
+    /// The ray through pixel (i, j) at (u, v) in [0, 1)^2 of its square: (0.5, 0.5) is its centre.
+    [[nodiscard]] ray_t pixel_ray(int i, int j, double u, double v) const noexcept {
+        return ray_through(i + (u - 0.5), j + (v - 0.5));
     }
 
     /// Projects p through the eye onto the image plane. Empty when p is not in front of the eye
