@@ -1,2 +1,3 @@
 photon_add_test(test_trace tracer_test.cpp storage_test.cpp)
 photon_add_test(test_trace_parallel parallel_test.cpp)
+photon_add_test(test_trace_bsdf bsdf_test.cpp)
