@@ -2,10 +2,13 @@
 // writes DIR/{caustic,global,photons}.txt (one photon a line, `x y z`) and the three pictures
 // DIR/{caustic,global,photons}.png seen from the scene's camera, and prints what happened.
 // Exit status: 0 done, 2 bad scene or argument (nothing written), 1 any other failure.
+// --policy jensen writes Jensen's photon maps instead: DIR/{caustic,global}-map.txt and .png.
 // --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
 // on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
 #include <photon/core/progress.hpp>
+#include <photon/io/deposit_file.hpp>
 #include <photon/photon.hpp>
+#include <photon/trace/jensen.hpp>
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
 #endif
@@ -150,6 +153,61 @@ int run(const scene_type& scene, const settings& how) {
     return 0;
 }
 
+/// --policy jensen: the physical pass by the BSDF, Jensen's two photon maps (trace/jensen.hpp)
+/// written as deposit files DIR/{caustic,global}-map.txt, and their deposits drawn through the
+/// camera as DIR/{caustic,global}-map.png. --caustic and --global count deposits.
+int run_jensen(const scene_type& scene, const settings& how) {
+    using clock = std::chrono::steady_clock;
+    for (const auto& w : photon::energy_warnings(scene.materials())) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const photon::jensen_tracer tracer(scene, {.seed = how.seed, .max_bounce = how.max_bounce, .threads = how.threads});
+    std::printf("random streams: keyed by (seed %llu, light, photon index), on %u thread%s: the same maps for any "
+                "--threads\n",
+                static_cast<unsigned long long>(how.seed), how.threads == 0 ? photon::hardware_threads() : how.threads,
+                how.threads == 1 ? "" : "s");
+    std::vector<photon::jensen_result> maps;
+    for (const photon::jensen_map which : {photon::jensen_map::caustic, photon::jensen_map::global}) {
+        const auto start = clock::now();
+        maps.push_back(which == photon::jensen_map::caustic ? tracer.shoot_caustic(how.caustic)
+                                                            : tracer.shoot_global(how.global));
+        const double seconds = std::chrono::duration<double>(clock::now() - start).count();
+        const photon::jensen_stats& s = maps.back().stats;
+        const char* kind = which == photon::jensen_map::caustic ? "caustic" : "global";
+        if (s.skipped) {
+            std::printf("%-8s skipped: %s\n", kind, s.note.c_str());
+            continue;
+        }
+        photon::dvec3 total(0.0);
+        for (const auto& d : maps.back().deposits) total += photon::dvec3(d.power);
+        std::printf("%-8s map: %zu deposits of %zu requested from %llu photons emitted, in %.2f s; total power "
+                    "%.6g %.6g %.6g W\n",
+                    kind, s.deposits, s.requested, static_cast<unsigned long long>(s.emitted), seconds, total.x,
+                    total.y, total.z);
+        std::printf("%-8s paths ended: %llu absorbed, %llu escaped, %llu bounce limit", "",
+                    static_cast<unsigned long long>(s.absorbed), static_cast<unsigned long long>(s.escaped),
+                    static_cast<unsigned long long>(s.bounce_limit));
+        if (s.non_finite > 0) std::printf(", %llu non-finite", static_cast<unsigned long long>(s.non_finite));
+        std::printf("\n");
+        if (s.gave_up) std::printf("%-8s warning: %s\n", "", s.note.c_str());
+    }
+    const std::filesystem::path dir(how.out);
+    std::filesystem::create_directories(dir);
+    photon::output_files files;
+    const photon::camera view = scene.view().value_or(photon::camera{});
+    std::vector<photon::dvec3> colours;
+    for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
+    const char* names[] = {"caustic-map", "global-map"};
+    for (std::size_t k = 0; k < 2; ++k) {
+        files.write(dir / (std::string(names[k]) + ".txt"), photon::deposit_text(maps[k].deposits));
+        photon::photon_picture picture(view);
+        for (const auto& d : maps[k].deposits)
+            picture.add(d.position, d.surface < colours.size() ? colours[d.surface] : photon::dvec3(1.0));
+        files.write(dir / (std::string(names[k]) + ".png"), png_bytes(picture.render()));
+    }
+    files.commit();
+    std::printf("wrote %s/{caustic,global}-map.txt and .png\n", how.out.c_str());
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -164,8 +222,8 @@ int main(int argc, char** argv) {
     app.add_option("--global", how.global, "global photons to store")
         ->check(CLI::Range(std::size_t(0), most_photons))
         ->capture_default_str();
-    app.add_option("--policy", how.policy, "policy bundle: spec (the assignment) or physical")
-        ->check(CLI::IsMember({"spec", "physical"}))
+    app.add_option("--policy", how.policy, "policy bundle: spec (the assignment), physical, or jensen (photon maps by the BSDF)")
+        ->check(CLI::IsMember({"spec", "physical", "jensen"}))
         ->capture_default_str();
     app.add_option("--seed", how.seed, "random seed (spec: the srand seed)")->capture_default_str();
     app.add_option("--max-bounce", how.max_bounce, "discard paths with more bounces")
@@ -190,6 +248,8 @@ int main(int argc, char** argv) {
         return status == 0 ? 0 : 2;
     }
 
+    // Jensen's paths end by Russian roulette: the spec's 5-bounce cut would drop power.
+    if (how.policy == "jensen" && app.count("--max-bounce") == 0) how.max_bounce = 50;
     try {
         const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
         for (const auto& w : description.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -199,6 +259,7 @@ int main(int argc, char** argv) {
 #endif
         if (scene.lights().empty())
             throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: there is nothing to shoot");
+        if (how.policy == "jensen") return run_jensen(scene, how);
         return how.policy == "spec" ? run<photon::spec_bundle>(scene, how)
                                     : run<photon::physical_bundle>(scene, how);
     } catch (const photon::parse_error& e) {

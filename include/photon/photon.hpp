@@ -8,6 +8,7 @@
 #include <photon/core/parse_error.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/core/progress.hpp>
+#include <photon/io/deposit_file.hpp>
 #include <photon/io/output_files.hpp>
 #include <photon/io/photon_file.hpp>
 #include <photon/io/picture.hpp>
@@ -32,9 +33,13 @@
 #include <photon/stats/distributions.hpp>
 #include <photon/store/photon_storage.hpp>
 #include <photon/store/storage.hpp>
+#include <photon/trace/bsdf.hpp>
+#include <photon/trace/bsdf_policy.hpp>
 #include <photon/trace/bundles.hpp>
 #include <photon/trace/flux.hpp>
 #include <photon/trace/flux_policy.hpp>
+#include <photon/trace/jensen.hpp>
+#include <photon/trace/jensen_events.hpp>
 #include <photon/trace/refraction.hpp>
 #include <photon/trace/refraction_policy.hpp>
 #include <photon/trace/tracer.hpp>
