@@ -20,7 +20,7 @@ function(photon_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}/" PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir math random scene trace store io examples conformance check)
+foreach(dir math random scene trace store map io examples conformance check)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,1 @@
+photon_add_test(test_map kd_tree_test.cpp)
