@@ -17,3 +17,6 @@ endif()
 
 add_executable(photon-minimal minimal.cpp)
 target_link_libraries(photon-minimal PRIVATE photon::photon photon_warnings)
+
+add_executable(photon-maps photon_maps.cpp)
+target_link_libraries(photon-maps PRIVATE photon::photon photon_example_support photon_warnings)
