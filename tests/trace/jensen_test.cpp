@@ -106,11 +106,13 @@ TEST_CASE("power is conserved in a closed diffuse sphere: deposits add up to Phi
                                       {"gray 0.9", dvec3(0.9), dvec3(1.0), false},
                                       {"gray 0.5 with a glass and a mirror ball", dvec3(0.5), dvec3(1.0), true}};
     const double z = two_sided_z(photon::stats::sidak_alpha(0.001, cases.size() * 3 * 2));
+    std::uint64_t seed = 11; // a seed a case, so that no two cases share their roulette draws
     for (const scenario& c : cases) {
         const scene_t s = closed_sphere(c.albedo, c.phi, c.balls);
-        const photon::jensen_tracer tracer(s, {.seed = 11, .max_bounce = 2000});
+        const photon::jensen_tracer tracer(s, {.seed = seed, .max_bounce = 2000});
         const per_photon r = trace_photons(tracer, jensen_map::global, 20000);
-        INFO(c.name << ", seed 11, 20000 photons, z " << z);
+        INFO(c.name << ", seed " << seed << ", 20000 photons, z " << z);
+        ++seed;
         CHECK(r.escaped == 0);
         CHECK(r.bounce_limit == 0);
         if (c.balls) CHECK(r.transmitted_paths > 0);
