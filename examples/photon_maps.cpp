@@ -161,6 +161,14 @@ int main(int argc, char** argv) {
         if (view.width < 2 || view.height < 2)
             throw photon::parse_error({how.scene, 0, 0}, "the picture needs at least 2 x 2 pixels");
 
+        // The output folder, before any work: a bad --out is a bad argument (exit 2).
+        const std::filesystem::path dir(how.out);
+        std::error_code failed;
+        std::filesystem::create_directories(dir, failed);
+        if (failed || !std::filesystem::is_directory(dir))
+            throw photon::parse_error({how.out, 0, 0}, "cannot create the output folder" +
+                                                           (failed ? ": " + failed.message() : std::string()));
+
         const photon::jensen_tracer tracer(scene, {.seed = how.seed, .max_bounce = how.max_bounce, .threads = how.threads});
         auto maps = tracer.shoot(how.caustic, how.global);
         for (const auto* r : {&maps.caustic, &maps.global}) {
@@ -178,8 +186,6 @@ int main(int argc, char** argv) {
             std::printf("note: %zu pixels see a surface with no diffuse lobe (mirror, glass or ambient only): "
                         "nothing is deposited there; drawn hatched gray\n", dull);
 
-        const std::filesystem::path dir(how.out);
-        std::filesystem::create_directories(dir);
         photon::output_files files;
         files.write(dir / "caustic-irradiance.png", png_bytes(picture("caustic", caustic, hits, view, how, how.caustic_top, how.caustic_decades)));
         files.write(dir / "global-irradiance.png", png_bytes(picture("global", global, hits, view, how, how.global_top, how.global_decades)));
