@@ -33,8 +33,14 @@
 #include <photon/store/photon_storage.hpp>
 #include <photon/store/storage.hpp>
 #include <photon/trace/bundles.hpp>
+#include <photon/trace/emission.hpp>
+#include <photon/trace/event_policy.hpp>
 #include <photon/trace/flux.hpp>
 #include <photon/trace/flux_policy.hpp>
+#include <photon/trace/pass_stats.hpp>
+#include <photon/trace/path_event.hpp>
 #include <photon/trace/refraction.hpp>
 #include <photon/trace/refraction_policy.hpp>
+#include <photon/trace/spec_events.hpp>
 #include <photon/trace/tracer.hpp>
+#include <photon/trace/walk.hpp>

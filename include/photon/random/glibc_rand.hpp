@@ -8,7 +8,7 @@
 ///
 /// Keyed streams (`spec_rand::keyed`, used by parallel runs): the same generator and the same
 /// `rand() / RAND_MAX`, but each photon's state words come from SplitMix64's mix of the hash of
-/// (seed, light, photon index) instead of from `srand`. Not `srand(hash)`: a 32-bit seed would give
+/// (seed, light, pass, iteration, photon index) instead of from `srand`. Not `srand(hash)`: a 32-bit seed would give
 /// millions of photons thousands of shared streams (the birthday bound), and `srand`'s 310 discarded
 /// outputs would cost more than tracing the photon. A keyed run is therefore a different sample
 /// from the one `srand(seed)` sequence, with the same distribution.
@@ -101,7 +101,11 @@ public:
     explicit constexpr spec_rand(std::uint64_t seed = 1) noexcept
         : rand_(static_cast<std::uint32_t>(seed)) {}
 
-    /// The keyed stream of photon `index` of light `light` (see the file comment).
+    /// The keyed stream of one photon (see the file comment).
+    [[nodiscard]] static constexpr spec_rand keyed(const stream_id& id) noexcept {
+        return spec_rand(glibc_rand::from_key(stream_key(id)));
+    }
+    /// The keyed stream of photon `index` of light `light` in the caustic pass of iteration 0.
     [[nodiscard]] static constexpr spec_rand keyed(std::uint64_t seed, std::uint32_t light,
                                                    std::uint64_t index) noexcept {
         return spec_rand(glibc_rand::from_key(stream_key(seed, light, index)));

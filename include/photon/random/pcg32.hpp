@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// `pcg32`: O'Neill's PCG XSH RR 64/32 generator (a 64-bit LCG with a permuted 32-bit output),
-/// the physical bundle's RNG. `keyed(seed, light, index)` picks the generator's stream from a hash
+/// the physical bundle's RNG. `keyed(stream_id)` picks the generator's stream from a hash
 /// of the key, so every photon owns an independent sequence.
 #include <photon/random/keys.hpp>
 #include <photon/random/uniform_random_source.hpp>
@@ -21,11 +21,12 @@ public:
         next();
     }
 
-    /// The generator of photon `index` of light `light` for the run's `seed`.
+    /// The generator of one photon's stream.
+    [[nodiscard]] static constexpr pcg32 keyed(const stream_id& id) noexcept { return from_key(stream_key(id)); }
+    /// The generator of photon `index` of light `light` in the caustic pass of iteration 0.
     [[nodiscard]] static constexpr pcg32 keyed(std::uint64_t seed, std::uint32_t light,
                                                std::uint64_t index) noexcept {
-        const std::uint64_t key = stream_key(seed, light, index);
-        return pcg32(mix64(key), key);
+        return from_key(stream_key(seed, light, index));
     }
 
     /// The next 32 random bits.
@@ -44,6 +45,8 @@ public:
     }
 
 private:
+    static constexpr pcg32 from_key(std::uint64_t key) noexcept { return pcg32(mix64(key), key); }
+
     std::uint64_t state_;
     std::uint64_t increment_;
 };

@@ -2,8 +2,10 @@
 /// \file
 /// The random-number policy. A `uniform_random_source` gives doubles in [0, 1] through
 /// `uniform()`; the spec's `genrand(lo, hi)` is built on it. A `keyed_random_source` can also start
-/// an independent stream for a (seed, light, photon index) key, as pbrt-v4 keys its samples, so
+/// an independent stream for a `stream_id` (seed, light, pass, iteration, photon index), as pbrt-v4 keys its samples, so
 /// that what a photon draws does not depend on which thread traces it or when.
+#include <photon/random/keys.hpp>
+
 #include <concepts>
 #include <cstdint>
 
@@ -16,12 +18,11 @@ concept uniform_random_source = std::constructible_from<R, std::uint64_t> &&
                                     { r.uniform() } -> std::same_as<double>;
                                 };
 
-/// A uniform source that can open the stream of one photon.
+/// A uniform source that can open the stream of one photon, named by its `stream_id` (keys.hpp).
 template <class R>
-concept keyed_random_source =
-    uniform_random_source<R> && requires(std::uint64_t seed, std::uint32_t light, std::uint64_t index) {
-        { R::keyed(seed, light, index) } -> std::same_as<R>;
-    };
+concept keyed_random_source = uniform_random_source<R> && requires(const stream_id& id) {
+    { R::keyed(id) } -> std::same_as<R>;
+};
 
 /// The assignment's `genrand(lo, hi)`: `uniform() * hi + lo`. It is right only for lo = 0, which
 /// every call in the spec uses; it is reproduced as written.
