@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
         const photon::jensen_tracer tracer(scene, {.seed = how.seed, .max_bounce = how.max_bounce, .threads = how.threads});
         auto maps = tracer.shoot(how.caustic, how.global);
         for (const auto* r : {&maps.caustic, &maps.global}) {
-            const char* kind = r->stats.map == photon::jensen_map::caustic ? "caustic" : "global";
+            const char* kind = r->stats.kind == photon::photon_kind::caustic ? "caustic" : "global";
             if (r->stats.skipped || r->stats.gave_up) std::printf("%-8s note: %s\n", kind, r->stats.note.c_str());
             std::printf("%-8s %zu deposits from %llu photons\n", kind, r->deposits.size(),
                         static_cast<unsigned long long>(r->stats.emitted));

@@ -165,13 +165,13 @@ int run_jensen(const scene_type& scene, const settings& how) {
                 static_cast<unsigned long long>(how.seed), how.threads == 0 ? photon::hardware_threads() : how.threads,
                 how.threads == 1 ? "" : "s");
     std::vector<photon::jensen_result> maps;
-    for (const photon::jensen_map which : {photon::jensen_map::caustic, photon::jensen_map::global}) {
+    for (const photon::photon_kind which : {photon::photon_kind::caustic, photon::photon_kind::global}) {
         const auto start = clock::now();
-        maps.push_back(which == photon::jensen_map::caustic ? tracer.shoot_caustic(how.caustic)
+        maps.push_back(which == photon::photon_kind::caustic ? tracer.shoot_caustic(how.caustic)
                                                             : tracer.shoot_global(how.global));
         const double seconds = std::chrono::duration<double>(clock::now() - start).count();
-        const photon::jensen_stats& s = maps.back().stats;
-        const char* kind = which == photon::jensen_map::caustic ? "caustic" : "global";
+        const photon::pass_stats& s = maps.back().stats;
+        const char* kind = which == photon::photon_kind::caustic ? "caustic" : "global";
         if (s.skipped) {
             std::printf("%-8s skipped: %s\n", kind, s.note.c_str());
             continue;
@@ -180,7 +180,7 @@ int run_jensen(const scene_type& scene, const settings& how) {
         for (const auto& d : maps.back().deposits) total += photon::dvec3(d.power);
         std::printf("%-8s map: %zu deposits of %zu requested from %llu photons emitted, in %.2f s; total power "
                     "%.6g %.6g %.6g W\n",
-                    kind, s.deposits, s.requested, static_cast<unsigned long long>(s.emitted), seconds, total.x,
+                    kind, s.stored, s.requested, static_cast<unsigned long long>(s.emitted), seconds, total.x,
                     total.y, total.z);
         std::printf("%-8s paths ended: %llu absorbed, %llu escaped, %llu bounce limit", "",
                     static_cast<unsigned long long>(s.absorbed), static_cast<unsigned long long>(s.escaped),

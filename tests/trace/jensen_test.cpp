@@ -16,7 +16,7 @@
 #include <vector>
 
 using photon::dvec3;
-using photon::jensen_map;
+using photon::photon_kind;
 using scene_t = photon::scene<photon::sphere, photon::plane>;
 
 namespace {
@@ -65,7 +65,7 @@ struct per_photon {
 };
 
 template <class Tracer>
-per_photon trace_photons(const Tracer& tracer, jensen_map map, int count) {
+per_photon trace_photons(const Tracer& tracer, photon_kind map, int count) {
     per_photon out;
     dvec3 s_all(0.0), s2_all(0.0), s_ind(0.0), s2_ind(0.0);
     for (int i = 0; i < count; ++i) {
@@ -79,8 +79,8 @@ per_photon trace_photons(const Tracer& tracer, jensen_map map, int count) {
             first = false;
             through_glass = through_glass || d.caustic();
         });
-        out.escaped += end == photon::jensen_end::escaped;
-        out.bounce_limit += end == photon::jensen_end::bounce_limit;
+        out.escaped += end == photon::path_end::escaped;
+        out.bounce_limit += end == photon::path_end::bounce_limit;
         out.transmitted_paths += through_glass;
         s_all += all, s2_all += all * all, s_ind += indirect, s2_ind += indirect * indirect;
     }
@@ -110,7 +110,7 @@ TEST_CASE("power is conserved in a closed diffuse sphere: deposits add up to Phi
     for (const scenario& c : cases) {
         const scene_t s = closed_sphere(c.albedo, c.phi, c.balls);
         const photon::jensen_tracer tracer(s, {.seed = seed, .max_bounce = 2000});
-        const per_photon r = trace_photons(tracer, jensen_map::global, 20000);
+        const per_photon r = trace_photons(tracer, photon_kind::global, 20000);
         INFO(c.name << ", seed " << seed << ", 20000 photons, z " << z);
         ++seed;
         CHECK(r.escaped == 0);
@@ -142,31 +142,40 @@ TEST_CASE("companion: conservation rejects a BSDF whose diffuse weight forgets t
     };
     const scene_t s = closed_sphere(dvec3(0.5), dvec3(1.0), false);
     const photon::jensen_tracer<scene_t, forgetful> tracer(s, {.seed = 11, .max_bounce = 2000});
-    const per_photon r = trace_photons(tracer, jensen_map::global, 20000);
+    const per_photon r = trace_photons(tracer, photon_kind::global, 20000);
     const double z = two_sided_z(photon::stats::sidak_alpha(0.001, 4 * 3 * 2));
     INFO("mean " << r.mean_all.x << " +- " << r.se_all.x);
     CHECK(std::fabs(r.mean_all.x - 2.0) > z * r.se_all.x);
 }
 
 TEST_CASE("the pass's global map holds what its photons deposit, divided by the photons emitted", "[jensen][pass]") {
-    // The pass traces the same keyed photons as trace(): its total power is the per-photon mean
-    // of the first `emitted` photons (float deposits: 1e-5 relative), so the conservation above
-    // holds for the map itself; and the map is the same bits on 1 and 2 threads.
+    // The pass traces the same keyed photons as trace() and takes the first 30,000 deposits by
+    // photon index: its total power is their sum over the photons emitted (float deposits: 1e-5
+    // relative), so the conservation above holds for the map itself (the last photon's deposits past
+    // the 30,000th are dropped: a bias of one path in 15,000); and it is the same bits on 1 and 2
+    // threads.
     const scene_t s = closed_sphere({0.4, 0.5, 0.6}, {2.0, 1.0, 0.5}, true);
     const photon::jensen_tracer one(s, {.seed = 3, .max_bounce = 2000, .threads = 1});
     const photon::jensen_tracer two(s, {.seed = 3, .max_bounce = 2000, .threads = 2});
     const auto a = one.shoot_global(30000);
     const auto b = two.shoot_global(30000);
-    REQUIRE(a.deposits.size() >= 30000);
-    CHECK(a.deposits.size() < 30000 + 2001);
+    REQUIRE(a.deposits.size() == 30000);
     CHECK(a.deposits == b.deposits);
     CHECK(a.stats.emitted == b.stats.emitted);
     CHECK(a.stats.absorbed == a.stats.emitted); // closed: every photon ends absorbed
     dvec3 total(0.0);
     for (const auto& d : a.deposits) total += dvec3(d.power);
-    const per_photon r = trace_photons(one, jensen_map::global, int(a.stats.emitted));
+    // The first 30,000 deposits by photon index, traced one photon at a time.
+    dvec3 first(0.0);
+    std::size_t taken = 0;
+    for (std::uint64_t i = 0; i < a.stats.emitted; ++i)
+        (void)one.trace(photon_kind::global, 0, i, [&](const photon::deposit& d) {
+            if (taken++ < 30000) first += dvec3(d.power);
+        });
+    CHECK(taken >= 30000);
+    const per_photon r = trace_photons(one, photon_kind::global, int(a.stats.emitted));
     INFO("emitted " << a.stats.emitted << ", map total " << total.x << " " << total.y << " " << total.z);
-    for (int k = 0; k < 3; ++k) CHECK(total[k] == Approx(r.mean_all[k]).epsilon(1e-5));
+    for (int k = 0; k < 3; ++k) CHECK(total[k] == Approx(first[k] / double(a.stats.emitted)).epsilon(1e-5));
     // And it is Phi / (1 - a) within its SE (0.1%).
     const dvec3 expected{2.0 / 0.6, 1.0 / 0.5, 0.5 / 0.4};
     for (int k = 0; k < 3; ++k) CHECK(std::fabs(total[k] - expected[k]) <= 3.29 * r.se_all[k]);
@@ -184,7 +193,7 @@ TEST_CASE("the caustic map is the global map's L S+ D part", "[jensen][caustic]"
     s.add_light({"lamp", {0, 4, 0}, {1, 1, 1}});
     const photon::jensen_tracer tracer(s, {.seed = 5});
     const auto caustic = tracer.shoot_caustic(5000);
-    REQUIRE(caustic.deposits.size() >= 5000);
+    REQUIRE(caustic.deposits.size() == 5000);
     for (const auto& d : caustic.deposits) {
         REQUIRE(d.caustic());
         REQUIRE(d.surface == 1u);
@@ -194,7 +203,7 @@ TEST_CASE("the caustic map is the global map's L S+ D part", "[jensen][caustic]"
     const int photons = 40000;
     dvec3 m[2]{}, m2[2]{};
     for (int which = 0; which < 2; ++which) {
-        const jensen_map map = which == 0 ? jensen_map::caustic : jensen_map::global;
+        const photon_kind map = which == 0 ? photon_kind::caustic : photon_kind::global;
         for (int i = 0; i < photons; ++i) {
             double sum = 0.0;
             (void)tracer.trace(map, 0, std::uint64_t(i), [&](const photon::deposit& d) {
@@ -218,7 +227,7 @@ TEST_CASE("a direct deposit records where, whence, what and how", "[jensen][depo
     s.add_light({"lamp", {0, 2, 0}, {4, 4, 4}});
     const photon::jensen_tracer tracer(s, {.seed = 9});
     const auto global = tracer.shoot_global(2000);
-    REQUIRE(global.deposits.size() >= 2000);
+    REQUIRE(global.deposits.size() == 2000);
     for (const auto& d : global.deposits) {
         REQUIRE(d.position.y == Approx(0.0).margin(1e-12));
         REQUIRE(d.normal == glm::vec3(0, 1, 0));
