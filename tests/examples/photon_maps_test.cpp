@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <regex>
 #include <string>
 #include <sys/wait.h>
 
@@ -71,11 +70,14 @@ TEST_CASE("photon-maps draws the closed sphere at its closed-form irradiance", "
     const auto r = run(PHOTON_MAPS, scenes + "/closed-sphere.txt --caustic 0 --global 20000 --max-radius 5 --width 64 "
                                              "--height 48 --threads 2 --out " + (dir / "out").string(), dir);
     REQUIRE(r.status == 0);
-    std::smatch m;
-    REQUIRE(std::regex_search(r.out, m, std::regex("global +[0-9]+ deposits; [0-9]+ diffuse pixels of 3072, mean E ([0-9.e+-]+)")));
-    const double e = std::stod(m[1].str());
+    // The global picture's line, printed last: "global   N deposits; 3072 diffuse pixels of 3072,
+    // mean E X W/m^2, ..." (the caustic picture's line before it reads mean E 0).
+    const std::size_t line = r.out.rfind("diffuse pixels of 3072, mean E ");
+    REQUIRE(line != std::string::npos);
+    const double e = std::stod(r.out.substr(line + std::string("diffuse pixels of 3072, mean E ").size()));
     const double expected = 1.0 / (4.0 * std::numbers::pi * 100.0 * 0.5);
     INFO(r.out);
+    CHECK_THAT(r.out.substr(r.out.rfind('\n', line)), Catch::StartsWith("\nglobal  "));
     CHECK(std::fabs(e / expected - 1.0) < 0.04);
     for (const char* png : {"caustic-irradiance.png", "global-irradiance.png"})
         CHECK(slurp(dir / "out" / png).substr(1, 3) == "PNG");

@@ -38,9 +38,9 @@ namespace photon {
 /// The probabilities of the course BSDF's lobes (independent of direction; the dielectric splits
 /// its share into reflection F and transmission 1 - F at the event).
 struct lobe_probabilities {
-    double diffuse = 0.0;
-    double mirror = 0.0;
-    double dielectric = 0.0;
+    double diffuse = 0.0;    ///< P(Lambert lobe)
+    double mirror = 0.0;     ///< P(mirror lobe)
+    double dielectric = 0.0; ///< P(dielectric): reflection F, refraction 1 - F of it
 
     /// The probability of absorption: what the lobes leave.
     [[nodiscard]] double absorbed() const noexcept {

@@ -40,23 +40,23 @@ namespace photon {
 
 /// Settings of a Jensen pass.
 struct jensen_options {
-    std::uint64_t seed = 1;
+    std::uint64_t seed = 1; ///< the run's seed (stream_id::seed)
     int max_bounce = 50;  ///< events 0..max_bounce happen; a longer path ends (bounce_limit)
     unsigned threads = 1; ///< 0: every hardware thread
-    std::uint64_t give_up_after = 1'000'000;
-    std::uint64_t max_emitted_per_record = 10'000;
+    std::uint64_t give_up_after = 1'000'000;       ///< a light with no deposit after this many stops
+    std::uint64_t max_emitted_per_record = 10'000; ///< a light stops after this many times its share
 };
 
 /// A photon map's deposits and the counts of the pass that made it (`stats.stored`: deposits).
 struct jensen_result {
-    std::vector<deposit> deposits;
-    pass_stats stats;
+    std::vector<deposit> deposits; ///< in light order, then photon index order
+    pass_stats stats;              ///< the pass's counts
 };
 
 /// Both maps.
 struct jensen_maps {
-    jensen_result caustic;
-    jensen_result global;
+    jensen_result caustic; ///< L S+ D
+    jensen_result global;  ///< every deposit
 };
 
 /// The Jensen photon pass over a scene (kept by reference).
@@ -65,6 +65,7 @@ class jensen_tracer {
     static_assert(bsdf_policy<Bsdf>, "photon::jensen_tracer: Bsdf must satisfy photon::bsdf_policy");
 
 public:
+    /// A pass over `scene` (it must outlive the tracer) with a BSDF model.
     explicit jensen_tracer(const Scene& scene, jensen_options options = {}, Bsdf bsdf = {})
         : scene_(&scene), options_(options), bsdf_(std::move(bsdf)) {}
 
@@ -73,7 +74,8 @@ public:
         return {shoot_caustic(caustic), shoot_global(global)};
     }
 
-    /// The caustic map: skipped, with a note, when no material has a mirror or dielectric lobe.
+    /// The caustic map: skipped, with a note, when no material has a mirror or dielectric lobe (by
+    /// `course_bsdf::probabilities`, when the scene lists its materials).
     [[nodiscard]] jensen_result shoot_caustic(std::size_t n) const {
         if (n > 0 && !has_specular()) {
             jensen_result out;
@@ -103,7 +105,9 @@ public:
         return walk(*scene_, p, rng, events(map), out, options_.max_bounce);
     }
 
+    /// The settings.
     [[nodiscard]] const jensen_options& options() const noexcept { return options_; }
+    /// The BSDF model.
     [[nodiscard]] const Bsdf& bsdf() const noexcept { return bsdf_; }
 
 private:
