@@ -241,3 +241,30 @@ TEST_CASE("a direct deposit records where, whence, what and how", "[jensen][depo
     // Half the photons go up and escape; the ones that reach the floor bounce up and escape too.
     CHECK(global.stats.escaped == global.stats.emitted - global.stats.absorbed);
 }
+
+TEST_CASE("a pass that cannot fill its map says so and stops", "[jensen][give-up]") {
+    // Only a diffuse floor: nothing specular, so the caustic map is skipped with a note. A light
+    // with nothing around it: every photon escapes, and the global pass gives up after
+    // give_up_after photons with no deposit, with a note, instead of looping forever.
+    scene_t s;
+    s.add(photon::plane::through({0, 0, 0}, {0, 1, 0}), s.add_material(make("gray", dvec3(0.5), dvec3(0.0))),
+          "floor", "plane");
+    s.add_light({"lamp", {0, 2, 0}, {1, 1, 1}});
+    const photon::jensen_tracer tracer(s, {.seed = 2});
+    const auto caustic = tracer.shoot_caustic(100);
+    CHECK(caustic.stats.skipped);
+    CHECK(caustic.deposits.empty());
+    CHECK_THAT(caustic.stats.note, Catch::Contains("caustic map is empty"));
+
+    scene_t empty;
+    empty.add(photon::sphere{{0, 0, -10}, 1.0}, empty.add_material(make("glass", dvec3(0.0), dvec3(0.0), 1.0, 1.5)),
+              "far", "sphere");
+    empty.add_light({"lamp", {0, 0, 10}, {1, 1, 1}});
+    const photon::jensen_tracer lonely(empty, {.seed = 2, .threads = 2, .give_up_after = 5000});
+    const auto global = lonely.shoot_global(100);
+    CHECK(global.deposits.empty());
+    CHECK(global.stats.gave_up);
+    CHECK(global.stats.emitted == 5000);
+    CHECK(global.stats.escaped == 5000);
+    CHECK_THAT(global.stats.note, Catch::Contains("emission stopped"));
+}
