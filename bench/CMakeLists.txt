@@ -21,3 +21,16 @@ endif()
 add_executable(photon-accuracy accuracy.cpp)
 target_link_libraries(photon-accuracy PRIVATE photon::photon photon_warnings)
 target_compile_definitions(photon-accuracy PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# ---- map-bench (the photon-map issue): photon's kd-tree against Jensen's heap tree, nanoflann and
+# brute force, and the radiance estimate's bias and variance. nanoflann is a benchmark-only
+# dependency (Debian's libnanoflann-dev): the library never includes it.
+# Run by hand: build-dir/bench/map-bench (numbers in docs/performance.md, "Photon maps").
+find_package(nanoflann CONFIG)
+if(nanoflann_FOUND)
+  add_executable(map-bench map_bench.cpp)
+  target_link_libraries(map-bench PRIVATE photon::photon nanoflann::nanoflann photon_warnings)
+  target_compile_definitions(map-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+else()
+  message(STATUS "photon: nanoflann not found, map-bench is not built")
+endif()
