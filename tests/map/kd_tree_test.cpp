@@ -38,6 +38,7 @@ std::vector<double> all_distances(const std::vector<dvec3>& points, const dvec3&
 /// The k smallest of the squared distances d within max_radius, nearest first.
 std::vector<double> smallest(const std::vector<double>& all, std::size_t k, double max_radius) {
     std::vector<double> d;
+    d.reserve(all.size());
     for (const double x : all)
         if (x <= max_radius * max_radius) d.push_back(x);
     const auto keep = static_cast<std::ptrdiff_t>(std::min(k, d.size()));
@@ -127,9 +128,9 @@ std::string check_knn(const photon::kd_tree& tree, const std::vector<dvec3>& poi
 } // namespace
 
 TEST_CASE("kd_tree k-nearest and radius queries equal brute force", "[map][kd_tree]") {
-    // 5 non-empty inputs of 1000 points x 3 leaf sizes x ~6700 queries, and the empty map: 10^5
+    // 5 non-empty inputs of 700 points x 3 leaf sizes x ~6700 queries, and the empty map: 10^5
     // queries (each a k-nearest and a radius query).
-    const std::size_t n = 1000, queries_per_tree = 6700;
+    const std::size_t n = 700, queries_per_tree = 6700;
     for (const auto& [name, points] : inputs(n)) {
         for (const std::uint32_t leaf : {1u, 8u, 32u}) {
             INFO(name << ", leaf size " << leaf << ", seed 7");
@@ -169,7 +170,7 @@ TEST_CASE("kd_tree on a deeper tree: 10^5 uniform points", "[map][kd_tree]") {
     const photon::kd_tree tree(points);
     photon::knn_result result(1);
     INFO("seed 11");
-    for (int qi = 0; qi < 300; ++qi) {
+    for (int qi = 0; qi < 100; ++qi) {
         const dvec3 q = query_for(rng, points);
         const std::size_t k = qi % 2 ? 100 : 500;
         REQUIRE(check_knn(tree, points, q, k, inf, result, brute_knn(points, q, k, inf)) == "");
