@@ -1,6 +1,6 @@
 // map-bench: photon's kd-tree against Jensen's heap-ordered balanced tree, nanoflann 1.4 and brute
 // force, side by side in one run, and the radiance estimate's bias and variance.
-//   map-bench [--repeats 3] [--sizes 250000,1000000] [--table trees|estimate|all] [--quick]
+//   map-bench [--repeats 3] [--sizes 250000,1000000] [--table trees|estimate|all] [--quick] [--uniform]
 // Points: the positions of airball's global photons from today's physical tracer
 // (photon_tracer<scene, physical_bundle>, seed 1); queries: the positions of another run's global
 // photons (seed 2), so they lie where estimates are made. The Jensen pass's global map will
@@ -38,11 +38,12 @@ struct settings {
     std::vector<std::size_t> sizes{250'000, 1'000'000};
     std::string table = "all";
     bool quick = false;
+    bool uniform = false; ///< uniform points in the unit cube instead of airball's photons
 };
 
 [[noreturn]] void usage(int code) {
     std::fprintf(code ? stderr : stdout,
-                 "usage: map-bench [--repeats N] [--sizes N,N,...] [--table trees|estimate|all] [--quick]\n");
+                 "usage: map-bench [--repeats N] [--sizes N,N,...] [--table trees|estimate|all] [--quick] [--uniform]\n");
     std::exit(code);
 }
 
@@ -72,6 +73,8 @@ settings parse(int argc, char** argv) {
             if (s.table != "trees" && s.table != "estimate" && s.table != "all") usage(2);
         } else if (a == "--quick") {
             s.quick = true;
+        } else if (a == "--uniform") {
+            s.uniform = true;
         } else {
             usage(a == "--help" || a == "-h" ? 0 : 2);
         }
@@ -155,10 +158,12 @@ private:
 };
 
 // ---- nanoflann over the same points (a contiguous array of dvec3: its best case) ----------------
+// The accessor reads the doubles straight from the array (no GLM operator[] switch).
 struct cloud {
-    const std::vector<dvec3>* points;
-    [[nodiscard]] std::size_t kdtree_get_point_count() const { return points->size(); }
-    [[nodiscard]] double kdtree_get_pt(std::uint32_t i, std::size_t dim) const { return (*points)[i][int(dim)]; }
+    const double* xyz;
+    std::size_t n;
+    [[nodiscard]] std::size_t kdtree_get_point_count() const { return n; }
+    [[nodiscard]] double kdtree_get_pt(std::uint32_t i, std::size_t dim) const { return xyz[3 * std::size_t(i) + dim]; }
     template <class Box>
     bool kdtree_get_bbox(Box&) const { return false; }
 };
@@ -189,19 +194,29 @@ std::vector<dvec3> airball_global_positions(const bench::scene_t& scene, std::si
 void trees(const settings& how) {
     const bench::scene_t scene = bench::load_scene(PHOTON_SCENES_DIR "/airball.txt");
     for (const std::size_t n : how.sizes) {
-        const std::vector<dvec3> points = airball_global_positions(scene, n, 1);
-        const std::vector<dvec3> queries_all = airball_global_positions(scene, 40'000, 2);
-        std::printf("\n%zu points (airball's global photons, physical tracer, seed 1); queries: global photons of seed 2\n",
-                    points.size());
+        std::vector<dvec3> points, queries_all;
+        if (how.uniform) {
+            photon::pcg32 rng(1);
+            const auto any = [&] { return dvec3(rng.uniform(), rng.uniform(), rng.uniform()); };
+            for (std::size_t i = 0; i < n; ++i) points.push_back(any());
+            for (std::size_t i = 0; i < 40'000; ++i) queries_all.push_back(any());
+            std::printf("\n%zu points uniform in the unit cube (pcg32 seed 1); queries uniform too\n", points.size());
+        } else {
+            points = airball_global_positions(scene, n, 1);
+            queries_all = airball_global_positions(scene, 40'000, 2);
+            std::printf("\n%zu points (airball's global photons, physical tracer, seed 1); queries: global photons of seed 2\n",
+                        points.size());
+        }
         std::printf("%-40s %12s %12s %7s %12s  %-14s %s\n", "", "fastest", "median", "spread", "cpu", "rate", "ratio");
         rule();
         // Build.
-        const cloud c{&points};
-        std::size_t photon_bytes = 0, photon32_bytes = 0, photon8_bytes = 0, heap_bytes = 0, nano_bytes = 0;
+        static_assert(sizeof(dvec3) == 3 * sizeof(double));
+        const cloud c{&points[0].x, points.size()};
+        std::size_t photon_bytes = 0, photon16_bytes = 0, photon64_bytes = 0, heap_bytes = 0, nano_bytes = 0;
         const auto built = bench::time_interleaved(how.repeats, {
             [&] { const photon::kd_tree t(points); photon_bytes = t.memory_bytes(); },
-            [&] { const photon::kd_tree t(points, {.leaf_size = 32}); photon32_bytes = t.memory_bytes(); },
-            [&] { const photon::kd_tree t(points, {.leaf_size = 8}); photon8_bytes = t.memory_bytes(); },
+            [&] { const photon::kd_tree t(points, {.leaf_size = 16}); photon16_bytes = t.memory_bytes(); },
+            [&] { const photon::kd_tree t(points, {.leaf_size = 64}); photon64_bytes = t.memory_bytes(); },
             [&] { const heap_tree t(points); heap_bytes = t.memory_bytes(); },
             [&] { nanoflann_tree t(3, c, nanoflann::KDTreeSingleIndexAdaptorParams(10)); nano_bytes = t.usedMemory(t); },
         });
@@ -209,23 +224,30 @@ void trees(const settings& how) {
         const auto per_photon = [&](std::size_t bytes) { return fmt("%.1f B/photon", double(bytes) / np); };
         std::printf("1. build (memory: what the index holds; nanoflann also needs the %zu-byte points kept alive)\n",
                     sizeof(dvec3));
-        const char* names[] = {"photon kd_tree (leaf 16, the default)", "photon kd_tree (leaf 32)", "photon kd_tree (leaf 8)",
+        const char* names[] = {"photon kd_tree (leaf 32, the default)", "photon kd_tree (leaf 16)", "photon kd_tree (leaf 64)",
                                "Jensen heap-ordered tree", "nanoflann 1.4.3 (leaf 10)"};
-        const std::size_t bytes[] = {photon_bytes, photon32_bytes, photon8_bytes, heap_bytes, nano_bytes};
+        const std::size_t bytes[] = {photon_bytes, photon16_bytes, photon64_bytes, heap_bytes, nano_bytes};
         for (int i = 0; i < 5; ++i)
             row(names[i], built[std::size_t(i)], per_photon(bytes[i]),
                 fmt("%.2fx nanoflann's time", built[std::size_t(i)].best() / built[4].best()) +
                     fmt(" (cpu %.2fx)", built[std::size_t(i)].cpu / built[4].cpu));
 
-        const photon::kd_tree tree(points), tree32(points, {.leaf_size = 32}), tree8(points, {.leaf_size = 8});
+        const photon::kd_tree tree(points), tree16(points, {.leaf_size = 16}), tree64(points, {.leaf_size = 64});
         const heap_tree heap(points);
         const nanoflann_tree nano(3, c, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+        // The same points in photon's leaf order (neighbours in space are neighbours in memory):
+        // what nanoflann gains when its dataset is laid out as photon's tree lays out its copy.
+        std::vector<dvec3> sorted;
+        sorted.reserve(points.size());
+        for (const photon::kd_tree::entry& e : tree.entries()) sorted.push_back(e.position);
+        const cloud sorted_cloud{&sorted[0].x, sorted.size()};
+        const nanoflann_tree nano_sorted(3, sorted_cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
         for (const std::size_t k : {50, 100, 500}) {
             const std::size_t q = how.quick ? 2'000 : std::min<std::size_t>(queries_all.size(), 2'000'000 / k);
             const std::vector<dvec3> queries(queries_all.begin(), queries_all.begin() + std::ptrdiff_t(q));
             // Each method writes the k-th squared distance of every query into its own column;
             // after the timing every column must equal photon's (column 0).
-            std::vector<std::vector<double>> kth(7, std::vector<double>(q));
+            std::vector<std::vector<double>> kth(8, std::vector<double>(q));
             const auto photon_run = [&](const photon::kd_tree& t, unsigned threads, std::vector<double>& out) {
                 photon::parallel_for(q, threads, 256, [&](std::size_t b, std::size_t e) {
                     photon::knn_result r(k); // one per chunk of 256 queries, none per query
@@ -237,8 +259,8 @@ void trees(const settings& how) {
             };
             const auto timed = bench::time_interleaved(how.repeats, {
                 [&] { photon_run(tree, 1, kth[0]); },
-                [&] { photon_run(tree32, 1, kth[1]); },
-                [&] { photon_run(tree8, 1, kth[2]); },
+                [&] { photon_run(tree16, 1, kth[1]); },
+                [&] { photon_run(tree64, 1, kth[2]); },
                 [&] {
                     photon::knn_result r(k);
                     for (std::size_t i = 0; i < q; ++i) {
@@ -267,9 +289,18 @@ void trees(const settings& how) {
                         kth[6][i] = r.max_distance_squared();
                     }
                 },
+                [&] {
+                    photon::knn_result r(k);
+                    for (std::size_t i = 0; i < q; ++i) {
+                        r.reset(k);
+                        heap_for_nanoflann h{&r};
+                        nano_sorted.findNeighbors(h, &queries[i].x, nanoflann::SearchParams());
+                        kth[7][i] = r.max_distance_squared();
+                    }
+                },
             });
-            std::size_t disagree[7] = {};
-            for (std::size_t j = 1; j < 7; ++j)
+            std::size_t disagree[8] = {};
+            for (std::size_t j = 1; j < 8; ++j)
                 for (std::size_t i = 0; i < q; ++i) disagree[j] += kth[j][i] != kth[0][i];
             std::size_t disagree_brute = 0;
             const std::vector<double>& kth_photon = kth[0];
@@ -295,13 +326,14 @@ void trees(const settings& how) {
                 return fmt("%.2fx nanoflann's cpu", t.cpu / double(count) / nano_cpu) + ", " +
                        std::to_string(disagree[j]) + " disagree";
             };
-            row("photon kd_tree (leaf 16)", timed[0], per_query(timed[0], q), fmt("%.2fx nanoflann's cpu", timed[0].cpu / double(q) / nano_cpu));
-            row("photon kd_tree (leaf 32)", timed[1], per_query(timed[1], q), vs_nano(timed[1], q, 1));
-            row("photon kd_tree (leaf 8)", timed[2], per_query(timed[2], q), vs_nano(timed[2], q, 2));
+            row("photon kd_tree (leaf 32)", timed[0], per_query(timed[0], q), fmt("%.2fx nanoflann's cpu", timed[0].cpu / double(q) / nano_cpu));
+            row("photon kd_tree (leaf 16)", timed[1], per_query(timed[1], q), vs_nano(timed[1], q, 1));
+            row("photon kd_tree (leaf 64)", timed[2], per_query(timed[2], q), vs_nano(timed[2], q, 2));
             row("Jensen heap-ordered tree", timed[3], per_query(timed[3], q), vs_nano(timed[3], q, 3));
             row("nanoflann 1.4.3 (leaf 10)", timed[4], per_query(timed[4], q), "1 (reference), " + std::to_string(disagree[4]) + " disagree");
             row("nanoflann's tree, photon's max-heap", timed[6], per_query(timed[6], q), vs_nano(timed[6], q, 6));
-            row("photon kd_tree (leaf 16), 2 threads", timed[5], per_query(timed[5], q),
+            row("  the same over points in photon's order", timed[7], per_query(timed[7], q), vs_nano(timed[7], q, 7));
+            row("photon kd_tree (leaf 32), 2 threads", timed[5], per_query(timed[5], q),
                 fmt("%.2fx faster than 1 thread (wall)", timed[0].best() / timed[5].best()) +
                     fmt(", cpu %.2fx", timed[5].cpu / timed[0].cpu) + ", " + std::to_string(disagree[5]) + " disagree");
             row("brute force (" + std::to_string(qb) + " queries)", brute, per_query(brute, qb),

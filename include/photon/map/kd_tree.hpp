@@ -33,7 +33,7 @@ namespace photon {
 
 /// Build settings of a `kd_tree`.
 struct kd_tree_options {
-    std::uint32_t leaf_size = 16; ///< most points in a leaf (at least 1); 16 measured fastest here
+    std::uint32_t leaf_size = 32; ///< most points in a leaf (at least 1); 32 measured fastest here
 };
 
 /// A static kd-tree over 3-d points.
