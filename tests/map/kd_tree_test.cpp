@@ -266,3 +266,20 @@ TEST_CASE("two threads querying one tree get what one thread gets", "[map][kd_tr
     };
     CHECK(farthest(2) == farthest(1));
 }
+
+TEST_CASE("k = 0, a negative or NaN radius find nothing", "[map][kd_tree]") {
+    const std::vector<dvec3> points{{0, 0, 0}, {1, 0, 0}};
+    const photon::kd_tree tree(points);
+    photon::knn_result r(0);
+    tree.nearest({0, 0, 0}, 0, inf, r);
+    CHECK(r.size() == 0);
+    tree.nearest({0, 0, 0}, 5, -1.0, r);
+    CHECK(r.size() == 0);
+    tree.nearest({0, 0, 0}, 5, std::numeric_limits<double>::quiet_NaN(), r);
+    CHECK(r.size() == 0);
+    tree.nearest({0, 0, 0}, 5, 0.0, r); // a zero radius finds the points exactly at the query
+    CHECK(r.size() == 1);
+    int visited = 0;
+    tree.for_each_within({0, 0, 0}, -2.0, [&](std::uint32_t, double) { ++visited; });
+    CHECK(visited == 0);
+}

@@ -25,6 +25,10 @@ concept neighbor_result_set = requires(R& r, const R& cr, double distance_square
     r.add(distance_squared, index);
 };
 
+/// r^2 for a radius r >= 0 (infinity stays infinite); -1, which no squared distance is within, for a
+/// negative or NaN radius, so that such a query finds nothing.
+[[nodiscard]] constexpr double squared_radius(double r) noexcept { return r >= 0 ? r * r : -1.0; }
+
 /// A point found by a query.
 struct neighbor {
     std::uint32_t index = 0;      ///< the point's index in the storage the tree was built over
@@ -45,7 +49,7 @@ public:
     /// Empties the set for a new query (allocates only when k grows past every earlier k).
     void reset(std::size_t k, double max_radius = std::numeric_limits<double>::infinity()) {
         k_ = k;
-        cap_squared_ = max_radius * max_radius;
+        cap_squared_ = squared_radius(max_radius);
         heap_.clear();
         heap_.reserve(k);
     }
@@ -54,7 +58,8 @@ public:
 
     /// The squared distance below which a candidate is still wanted (at most the cap squared).
     [[nodiscard]] double bound() const noexcept {
-        return heap_.size() < k_ ? cap_squared_ : heap_.front().distance_squared;
+        if (heap_.size() < k_) return cap_squared_;
+        return k_ == 0 ? -1.0 : heap_.front().distance_squared; // k = 0 wants nothing
     }
     /// Offers a candidate with `distance_squared <= bound()`.
     void add(double distance_squared, std::uint32_t index) {
@@ -105,7 +110,7 @@ template <class Visit>
 class radius_visitor {
 public:
     /// Visits the points within `radius` of the query.
-    radius_visitor(double radius, Visit visit) : bound_(radius * radius), visit_(std::forward<Visit>(visit)) {}
+    radius_visitor(double radius, Visit visit) : bound_(squared_radius(radius)), visit_(std::forward<Visit>(visit)) {}
     /// The squared radius.
     [[nodiscard]] double bound() const noexcept { return bound_; }
     /// Hands a candidate to the visitor.
