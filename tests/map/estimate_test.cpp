@@ -108,10 +108,12 @@ TEST_CASE("irradiance estimate of a point-lit plane agrees with I cos / d^2 with
     // do not overlap and the 100 errors are independent (to the 50/10^5 correlation of a
     // fixed photon count). Their mean relative error must be within 3.9 standard errors of the
     // derived bias (two-sided level 1e-4, a normal mean of 100), plus 0.005 for the bias the
-    // curvature of E adds (Laplacian(E)/E * r^2/8 for the box, |Laplacian(E)/E| <= 6 / h^2 here
-    // and r^2 <= 0.02: at most 0.0015 for the box, less for the others); their sample variance
+    // curvature of E adds (Laplacian(E)/E * r^2/8 for the box, where Laplacian(E)/E =
+    // (9 rho^2 - 6 h^2) / (h^2 + rho^2)^2 is -6 at the centre (r^2 = 0.002) and at most 1.35
+    // elsewhere (r^2 <= 0.02): at most 0.0035 at any grid point for the box, half that for
+    // Simpson, whose second moment is r^2/4 instead of r^2/2); their sample variance
     // over the derived one is a chi-square / 99 that must not fall in either 5e-5 tail. The same
-    // criterion rejects a reference without the cosine (its mean error is -0.4).
+    // criterion rejects a reference without the cosine (its mean error is about -0.31).
     const std::uint64_t seed = 42;
     const double h = 1.0, phi = 4 * pi, intensity = phi / (4 * pi);
     const photon::photon_map map(point_light_deposits(100'000, seed, h, phi));

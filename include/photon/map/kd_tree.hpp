@@ -41,8 +41,8 @@ class kd_tree {
 public:
     /// A point as the tree stores it: its position and its index in the storage it came from.
     struct entry {
-        dvec3 position;
-        std::uint32_t index;
+        dvec3 position;      ///< where the point is
+        std::uint32_t index; ///< its index in the storage the tree was built over
     };
 
     /// The empty tree (every query finds nothing).
