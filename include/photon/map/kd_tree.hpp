@@ -33,7 +33,7 @@ namespace photon {
 
 /// Build settings of a `kd_tree`.
 struct kd_tree_options {
-    std::uint32_t leaf_size = 8; ///< most points in a leaf (at least 1)
+    std::uint32_t leaf_size = 32; ///< most points in a leaf (at least 1); 32 measured fastest here
 };
 
 /// A static kd-tree over 3-d points.
@@ -41,8 +41,8 @@ class kd_tree {
 public:
     /// A point as the tree stores it: its position and its index in the storage it came from.
     struct entry {
-        dvec3 position;
-        std::uint32_t index;
+        dvec3 position;      ///< where the point is
+        std::uint32_t index; ///< its index in the storage the tree was built over
     };
 
     /// The empty tree (every query finds nothing).
