@@ -1,25 +1,29 @@
 #pragma once
 /// \file
 /// Simulations of the mistakes seen in public implementations of the assignment (spec-notes, "Not
-/// reproduced"), so that the tests can show photon-check names each one. Used only by tests/check.
-/// - Snell's law where the spec changes the sign, and photons emitted downward only: policies
-///   plugged into the library's own tracer (`spec_bundle::with_refraction<...>`,
-///   `with_directions<...>`);
+/// reproduced"), so that the tests can show photon-check names each one, alone or combined. Used
+/// only by tests/check. Each is a policy plugged into the library's own tracer, never a copy of it:
+/// - Snell's law where the spec changes the sign, photons emitted downward only: a refraction and a
+///   direction policy (`spec_bundle::with_refraction<...>`, `with_directions<...>`);
 /// - plane hits in front of the image plane (z > 0) ignored: a scene wrapper;
 /// - a distance cap checked before the segment is added, caustic photons stuck at an opaque first
-///   hit, a reflect() that returns the negated mirror direction: `mistaken_tracer`, a copy of the
-///   library's caustic/global loops with switches, because the tracer has no hook for them. With
-///   every switch off it stores exactly what `photon_tracer<Scene, spec_bundle>` stores (tested).
+///   hit, a reflect() that returns the negated mirror direction: `mistaken_events`, an event policy
+///   (trace/event_policy.hpp) wrapped around the spec rule of either kind, over the one walk.
+/// `struct mistakes` switches any combination of the six on (support.hpp's `mistaken_run`); with
+/// every switch off it stores exactly what `photon_tracer<Scene, spec_bundle>` stores (tested).
 #include <photon/math/optics.hpp>
 #include <photon/scene/plane.hpp>
 #include <photon/scene/scene.hpp>
 #include <photon/trace/bundles.hpp>
+#include <photon/trace/path_event.hpp>
 #include <photon/trace/tracer.hpp>
 
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace photon::test {
@@ -90,105 +94,80 @@ private:
     const Scene* scene_;
 };
 
-/// Which of the tracer mistakes to make.
+/// Which of the six simulated mistakes to make (any combination).
 struct mistakes {
-    /// Discard a photon once the distance it has travelled exceeds this, testing before the
-    /// segment to the current hit is added (so the last segment is never capped). 0: no cap.
-    double distance_cap_before_segment = 0.0;
+    /// Refract with the course's Snell's law instead of the spec's sign change.
+    bool snell_refraction = false;
+    /// Emit every photon downward (y = -|y|).
+    bool downward_emission = false;
+    /// Ignore plane hits in front of the image plane (z > 0).
+    bool front_plane_hits_ignored = false;
     /// Store a caustic photon at an opaque first hit instead of discarding it.
     bool opaque_first_hit_sticks = false;
     /// Reflect to `-(u - 2 (u.n) n)` instead of `u - 2 (u.n) n` (mirror bounces and TIR).
     bool negated_reflect = false;
+    /// Discard a photon once the distance it has travelled exceeds this, testing before the
+    /// segment to the current hit is added (so the last segment is never capped). Infinity: no cap.
+    double distance_cap_before_segment = std::numeric_limits<double>::infinity();
 };
 
-/// The library's spec tracer (glibc rand, spec directions, spec refraction) with mistakes.
+/// The event-level mistakes (cap, opaque first hit, negated reflect) around a spec rule `Inner`
+/// (`caustic_events` or `roulette_events`); the other three live in the policies and scene.
+template <class Inner>
+struct mistaken_events {
+    Inner inner;
+    mistakes m;
+
+    template <class Hit, class Rng, class Sink>
+    [[nodiscard]] event_step at_event(const path_event<Hit>& e, Rng& rng, Sink& out) const {
+        // The capped implementation tests at the top of each bounce, before it adds the segment to
+        // this hit and before it draws anything: the path's length so far is the one to test.
+        if (e.path.distance > m.distance_cap_before_segment) return event_step::stop(path_end::bounce_limit);
+        event_step step = inner.at_event(e, rng, out);
+        if (m.opaque_first_hit_sticks && step.stops && step.end == path_end::opaque_first_hit)
+            return event_step::stop(stick_here(e, out));
+        if (m.negated_reflect && !step.stops && step.kind == scatter_kind::specular_reflection)
+            step.direction = -step.direction;
+        return step;
+    }
+};
+
+/// Positions of n caustic then n global photons from the spec tracer over Scene with Bundle, with
+/// the event-level mistakes of `m` (in one srand(seed) sequence, caustic pass first, as the spec).
+template <class Bundle, class Scene>
+std::pair<std::vector<dvec3>, std::vector<dvec3>> mistaken_positions(const Scene& s, const mistakes& m,
+                                                                     std::size_t n, std::uint64_t seed) {
+    photon_tracer<Scene, Bundle> tracer(s, {.seed = seed});
+    using caustic_rule = decltype(tracer.caustic_policy());
+    using global_rule = decltype(tracer.global_policy());
+    std::pair<std::vector<dvec3>, std::vector<dvec3>> out;
+    const auto caustic = tracer.shoot_with(photon_kind::caustic, n, mistaken_events<caustic_rule>{tracer.caustic_policy(), m});
+    for (const auto& p : caustic.photons) out.first.push_back(p.position());
+    const auto global = tracer.shoot_with(photon_kind::global, n, mistaken_events<global_rule>{tracer.global_policy(), m});
+    for (const auto& p : global.photons) out.second.push_back(p.position());
+    return out;
+}
+
+/// `mistaken_positions` over `scene`, blind to its front plane hits when `m` says so.
+template <class Bundle, class Scene>
+std::pair<std::vector<dvec3>, std::vector<dvec3>> mistaken_positions_in(const Scene& scene, const mistakes& m,
+                                                                        std::size_t n, std::uint64_t seed) {
+    if (m.front_plane_hits_ignored) return mistaken_positions<Bundle>(front_blind_scene<Scene>(scene), m, n, seed);
+    return mistaken_positions<Bundle>(scene, m, n, seed);
+}
+
+/// Every combination of `m` over `scene`: the bundle's refraction and emission chosen from it.
 template <class Scene>
-class mistaken_tracer {
-public:
-    using bundle = spec_bundle;
-    using rng_type = bundle::rng;
-
-    mistaken_tracer(const Scene& s, mistakes m, std::uint64_t seed, int max_bounce = 5)
-        : scene_(&s), m_(m), rng_(seed), max_bounce_(max_bounce) {}
-
-    /// Stores n photons of a kind (lights share n equally, as the spec does); positions only.
-    std::vector<dvec3> shoot(photon_kind kind, std::size_t n) {
-        std::vector<dvec3> out;
-        const auto& lights = scene_->lights();
-        const std::vector<std::size_t> shares = flux_.shares(lights, n);
-        for (std::size_t k = 0; k < lights.size(); ++k) {
-            std::size_t stored = 0;
-            for (std::uint64_t emitted = 0; stored < shares[k] && emitted < 1000 * (shares[k] + 1); ++emitted) {
-                photon_t p(lights[k].location, directions_.emit(rng_));
-                const bool ok = kind == photon_kind::caustic ? caustic(p) : global(p);
-                if (ok) {
-                    out.push_back(p.position());
-                    ++stored;
-                }
-            }
-        }
-        return out;
-    }
-
-private:
-    dvec3 mirror(const dvec3& u, const dvec3& n) const {
-        const dvec3 r = reflect(u, n);
-        return m_.negated_reflect ? -r : r;
-    }
-    /// The capped implementation's test at the top of each bounce, before adding the segment.
-    bool over_cap(double travelled) const {
-        return m_.distance_cap_before_segment > 0.0 && travelled > m_.distance_cap_before_segment;
-    }
-
-    bool caustic(photon_t& p) {
-        double travelled = 0.0;
-        for (int bounce = 0;; ++bounce) {
-            if (bounce > max_bounce_ || over_cap(travelled)) return false;
-            const auto h = scene_->closest_hit(p);
-            if (!h) return false;
-            travelled += h->t;
-            const material& mat = scene_->material_at(*h);
-            if (mat.transmissive()) {
-                const dvec3 u = p.direction();
-                const auto t = refraction_.transmit(u, h->normal, mat.ior);
-                const dvec3 w = t ? *t : mirror(u, h->normal);
-                p.reset(spawn_origin(*h, w), w);
-                continue;
-            }
-            if (bounce == 0 && !m_.opaque_first_hit_sticks) return false;
-            p.stick(h->point, h->surface);
-            return true;
-        }
-    }
-
-    bool global(photon_t& p) {
-        double travelled = 0.0;
-        for (int bounce = 0;; ++bounce) {
-            if (bounce > max_bounce_ || over_cap(travelled)) return false;
-            const auto h = scene_->closest_hit(p);
-            if (!h) return false;
-            travelled += h->t;
-            const material& mat = scene_->material_at(*h);
-            const double roulette = genrand(rng_, 0.0, 1.0);
-            const dvec3 u = p.direction();
-            dvec3 w;
-            if (roulette < mat.kd()) w = directions_.diffuse(rng_, h->normal, u);
-            else if (roulette < mat.kd() + mat.ks()) w = mirror(u, h->normal);
-            else {
-                p.stick(h->point, h->surface);
-                return true;
-            }
-            p.reset(spawn_origin(*h, w), w);
-        }
-    }
-
-    const Scene* scene_;
-    mistakes m_;
-    rng_type rng_;
-    int max_bounce_;
-    bundle::directions directions_{};
-    bundle::refraction refraction_{};
-    bundle::flux flux_{};
-};
+std::pair<std::vector<dvec3>, std::vector<dvec3>> mistaken_shoot(const Scene& scene, const mistakes& m,
+                                                                 std::size_t n, std::uint64_t seed) {
+    using snell = spec_bundle::with_refraction<course_snell_refraction>;
+    if (m.snell_refraction)
+        return m.downward_emission
+                   ? mistaken_positions_in<snell::with_directions<downward_directions>>(scene, m, n, seed)
+                   : mistaken_positions_in<snell>(scene, m, n, seed);
+    return m.downward_emission
+               ? mistaken_positions_in<spec_bundle::with_directions<downward_directions>>(scene, m, n, seed)
+               : mistaken_positions_in<spec_bundle>(scene, m, n, seed);
+}
 
 } // namespace photon::test

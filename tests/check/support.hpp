@@ -39,13 +39,10 @@ photon_files library_run(const Scene& s, std::size_t n, std::uint64_t seed) {
     return out;
 }
 
-/// n photons of each kind from the spec tracer with mistakes.
+/// n photons of each kind from the spec tracer with any combination of mistakes, on airball.
 inline photon_files mistaken_run(const mistakes& m, std::size_t n, std::uint64_t seed) {
-    mistaken_tracer<check_scene> tracer(airball_scene(), m, seed);
-    photon_files out;
-    out.caustic = tracer.shoot(photon_kind::caustic, n);
-    out.global = tracer.shoot(photon_kind::global, n);
-    return out;
+    auto [caustic, global] = mistaken_shoot(airball_scene(), m, n, seed);
+    return {std::move(caustic), std::move(global)};
 }
 
 /// The reference seed the tests judge against (files come from other seeds).
