@@ -41,18 +41,38 @@ private:
     std::vector<char> bytes_;
 };
 
-/// Parses the whole of `text` as a number (one leading '+' allowed, as the scene reader allows
-/// it, but not `+-` or `++`). False if it is not one or does not fit V.
+/// How a whole text reads as a number.
+enum class number_status {
+    ok,           ///< a number (for floating point possibly NaN or infinite: `nan`, `inf`)
+    not_a_number, ///< not a number, or not all of the text is one
+    out_of_range, ///< a number that the type cannot hold (`1e999`, `1e-400` for double)
+};
+
+/// Reads the whole of `text` as a decimal number into `out` (left alone unless `ok`). The one home
+/// of the leading-'+' rule shared by the scene reader and the photon files: `std::from_chars`
+/// does not accept a '+', so one is removed here (but not two, nor `+-`).
+template <class V>
+    requires std::floating_point<V> || std::integral<V>
+[[nodiscard]] number_status read_whole_number(std::string_view text, V& out) noexcept {
+    if (!text.empty() && text.front() == '+') {
+        text.remove_prefix(1);
+        if (!text.empty() && (text.front() == '+' || text.front() == '-'))
+            return number_status::not_a_number;
+    }
+    if (text.empty()) return number_status::not_a_number;
+    const char* const end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, out);
+    if (ec == std::errc::invalid_argument || ptr != end) return number_status::not_a_number;
+    if (ec == std::errc::result_out_of_range) return number_status::out_of_range;
+    return number_status::ok;
+}
+
+/// Parses the whole of `text` as a number (`read_whole_number`'s rules). False if it is not one
+/// or does not fit V.
 template <class V>
     requires std::floating_point<V> || std::integral<V>
 [[nodiscard]] bool parse_number(std::string_view text, V& out) noexcept {
-    if (!text.empty() && text.front() == '+') {
-        text.remove_prefix(1);
-        if (!text.empty() && (text.front() == '+' || text.front() == '-')) return false;
-    }
-    if (text.empty()) return false;
-    const auto result = std::from_chars(text.data(), text.data() + text.size(), out);
-    return result.ec == std::errc{} && result.ptr == text.data() + text.size();
+    return read_whole_number(text, out) == number_status::ok;
 }
 
 /// Reads one whitespace-delimited token from `in` and parses it; sets failbit if it is not a number.

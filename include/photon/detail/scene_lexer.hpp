@@ -9,9 +9,9 @@
 ///   word it touches: `2#big` is `2`).
 /// - Lines and columns are 1-based; a column counts bytes (a tab is one column), as GCC's
 ///   default diagnostics do. The end of the text is the position just past its last character.
-#include <charconv>
+#include <photon/detail/number_format.hpp>
+
 #include <string_view>
-#include <system_error>
 #include <vector>
 
 namespace photon::detail {
@@ -72,34 +72,18 @@ struct scene_tokens {
     return out;
 }
 
-/// How a token reads as a number.
-enum class number_status {
-    ok,           ///< a number (possibly NaN or infinite: `nan`, `inf` are numbers here)
-    not_a_number, ///< not a number, or not all of the token is one
-    out_of_range, ///< a number that double cannot hold (`1e999`, `1e-400`)
-};
-
-/// A token read as a number.
+/// A token read as a number (`nan` and `inf` are numbers here; the reader rejects them).
 struct number_result {
     number_status status = number_status::not_a_number;
     double value = 0.0;
 };
 
-/// Reads the whole token as a decimal number: `.7`, `-0.2`, `1e-3`, `+2`. `std::from_chars` does
-/// not accept a leading '+', so one is removed here (but not two, nor `+-`).
+/// Reads the whole token as a decimal number: `.7`, `-0.2`, `1e-3`, `+2` (the '+' rule is
+/// `read_whole_number`'s, photon/detail/number_format.hpp).
 [[nodiscard]] inline number_result parse_number(std::string_view token) noexcept {
-    std::string_view body = token;
-    if (!body.empty() && body.front() == '+') {
-        body.remove_prefix(1);
-        if (!body.empty() && (body.front() == '+' || body.front() == '-')) return {};
-    }
-    if (body.empty()) return {};
     double value = 0.0;
-    const char* const end = body.data() + body.size();
-    const auto [ptr, ec] = std::from_chars(body.data(), end, value);
-    if (ec == std::errc::invalid_argument || ptr != end) return {};
-    if (ec == std::errc::result_out_of_range) return {number_status::out_of_range, 0.0};
-    return {number_status::ok, value};
+    const number_status status = read_whole_number(token, value);
+    return {status, status == number_status::ok ? value : 0.0};
 }
 
 } // namespace photon::detail

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// `mesh` blocks of scene files: `shape_loader<triangle_mesh<T>>` reads the block's file, places
-/// it (scale, rotate, translate), and builds the mesh, so that
+/// `mesh` blocks of scene files (their grammar: photon/scene/mesh_grammar.hpp, which every program
+/// reads, with or without this extension): `shape_loader<triangle_mesh<T>>` reads the block's
+/// file, places it (scale, rotate, translate), and builds the mesh, so that
 /// `make_scene<scene<sphere, plane, mesh>>(description)` loads meshes. Errors are `parse_error`s
 /// at the block: a missing or unreadable file, a file without faces, a mesh whose faces are all
 /// degenerate, a zero rotation axis. Skipped degenerate faces are counted in a warning that the
@@ -21,10 +22,11 @@ namespace photon {
 /// Meshes come from `mesh` blocks.
 template <std::floating_point T>
 struct shape_loader<triangle_mesh<T>> {
-    static constexpr std::string_view kind = "mesh";
+    using description = mesh_description; ///< read by block_grammar<mesh_description>
+    static constexpr std::string_view kind = block_grammar<description>::kind;
 
     static triangle_mesh<T> load(const object_description& d) {
-        const auto& g = std::get<mesh_description>(d.geometry);
+        const auto& g = std::get<description>(d.geometry);
         const std::string& path = g.resolved_file.empty() ? g.file : g.resolved_file;
         const std::string who = "mesh '" + d.name + "': ";
         if (g.rotate_degrees != 0.0 && glm::dot(g.rotate_axis, g.rotate_axis) == 0.0)

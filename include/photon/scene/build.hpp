@@ -2,7 +2,9 @@
 /// \file
 /// From a `scene_description` to a traceable `scene<Shapes...>`. Each primitive kind says how it
 /// is built from its block through `shape_loader<S>` (spheres and planes here; meshes in
-/// `photon/mesh/`). An object whose kind the scene type lacks is an error at its block.
+/// `photon/mesh/loader.hpp`): the block's `description` type ties the loader to the block's
+/// grammar (`block_grammar<description>`, beside each kind), which names the kind. An object whose
+/// kind the scene type lacks is an error at its block.
 #include <photon/core/parse_error.hpp>
 #include <photon/scene/description.hpp>
 #include <photon/scene/plane.hpp>
@@ -14,20 +16,24 @@
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <type_traits>
+#include <variant>
 
 namespace photon {
 
-/// How a primitive kind is made from an object block: `kind` names the block, `load` builds the
-/// shape (and may throw `parse_error` at the block's position). Specialise it for your own shapes.
+/// How a primitive kind is made from an object block: `description` is what the block reads into
+/// (an alternative of `object_geometry`), `kind` its block word, `load` builds the shape (and may
+/// throw `parse_error` at the block's position).
 template <class S>
 struct shape_loader;
 
 /// Spheres come from `sphere` blocks.
 template <std::floating_point T, class A>
 struct shape_loader<basic_sphere<T, A>> {
-    static constexpr std::string_view kind = "sphere";
+    using description = sphere_description;
+    static constexpr std::string_view kind = block_grammar<description>::kind;
     static basic_sphere<T, A> load(const object_description& d) {
-        const auto& g = std::get<sphere_description>(d.geometry);
+        const auto& g = std::get<description>(d.geometry);
         return {vec3<T>(g.center), static_cast<T>(g.radius)};
     }
 };
@@ -35,9 +41,10 @@ struct shape_loader<basic_sphere<T, A>> {
 /// Planes come from `plane` blocks.
 template <std::floating_point T>
 struct shape_loader<basic_plane<T>> {
-    static constexpr std::string_view kind = "plane";
+    using description = plane_description;
+    static constexpr std::string_view kind = block_grammar<description>::kind;
     static basic_plane<T> load(const object_description& d) {
-        const auto& g = std::get<plane_description>(d.geometry);
+        const auto& g = std::get<description>(d.geometry);
         return basic_plane<T>::through(vec3<T>(g.point), vec3<T>(g.normal));
     }
 };
@@ -45,6 +52,8 @@ struct shape_loader<basic_plane<T>> {
 /// A shape kind the builder knows how to load.
 template <class S>
 concept loadable_shape = shape<S> && requires(const object_description& d) {
+    typename shape_loader<S>::description;
+    requires std::is_constructible_v<object_geometry, typename shape_loader<S>::description>;
     { shape_loader<S>::kind } -> std::convertible_to<std::string_view>;
     { shape_loader<S>::load(d) } -> std::same_as<S>;
 };
@@ -55,7 +64,7 @@ bool try_load(Scene& out, const object_description& d) {
     static_assert(loadable_shape<S>,
                   "photon::make_scene: each shape kind of the scene must satisfy "
                   "photon::loadable_shape (specialise photon::shape_loader for it)");
-    if (d.kind != shape_loader<S>::kind) return false;
+    if (!std::holds_alternative<typename shape_loader<S>::description>(d.geometry)) return false;
     out.template add<S>(shape_loader<S>::load(d), static_cast<std::uint32_t>(d.material), d.name,
                         d.kind);
     return true;
