@@ -1,10 +1,12 @@
 // photon-shoot: the assignment's main job. Reads a scene, shoots caustic and global photons,
 // writes DIR/{caustic,global,photons}.txt (one photon a line, `x y z`) and the three pictures
 // DIR/{caustic,global,photons}.png seen from the scene's camera, and prints what happened.
-// Exit status: 0 done, 2 bad scene or argument (nothing written), 1 any other failure.
+// Exit status: 0 done, 2 bad scene or argument (found before any tracing; nothing written), 1 any
+// other failure (nothing left behind either: no photon file, no folder the run made).
 // --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
 // on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
 #include <photon/core/progress.hpp>
+#include <photon/io/output_folder.hpp>
 #include <photon/photon.hpp>
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
@@ -13,11 +15,15 @@
 #include <CLI/CLI.hpp>
 #include <stb_image_write.h>
 
+#include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <string>
+#include <system_error>
 #include <type_traits>
 #include <unistd.h> // isatty
 
@@ -152,6 +158,23 @@ int run(const scene_type& scene, const settings& how) {
 
 } // namespace
 
+/// A whole decimal number from 0 to `most`, checked on the text before CLI11 converts it: CLI11
+/// alone wraps `-1` into an unsigned (seed 18446744073709551615), reads `0x10` as 16, saturates
+/// what overflows and takes '' as 0.
+CLI::Validator whole_number(std::uint64_t most) {
+    return CLI::Validator(
+        [most](std::string& text) -> std::string {
+            std::uint64_t value = 0;
+            const char* const end = text.data() + text.size();
+            const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+            const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+            if (!digits || ec != std::errc{} || ptr != end || value > most)
+                return "expected a whole number from 0 to " + std::to_string(most) + ", got '" + text + "'";
+            return {};
+        },
+        "0.." + std::to_string(most), "whole number");
+}
+
 int main(int argc, char** argv) {
     settings how;
     CLI::App app{"Shoots caustic and global photons through a scene (the photon pass of the "
@@ -159,22 +182,25 @@ int main(int argc, char** argv) {
     app.add_option("scene", how.scene, "scene file (e.g. scenes/airball.txt)")->required();
     constexpr std::size_t most_photons = 1'000'000'000; // 80 GB of photons: surely a typo
     app.add_option("--caustic", how.caustic, "caustic photons to store")
-        ->check(CLI::Range(std::size_t(0), most_photons))
+        ->check(whole_number(most_photons))
         ->capture_default_str();
     app.add_option("--global", how.global, "global photons to store")
-        ->check(CLI::Range(std::size_t(0), most_photons))
+        ->check(whole_number(most_photons))
         ->capture_default_str();
     app.add_option("--policy", how.policy, "policy bundle: spec (the assignment) or physical")
         ->check(CLI::IsMember({"spec", "physical"}))
         ->capture_default_str();
-    app.add_option("--seed", how.seed, "random seed (spec: the srand seed)")->capture_default_str();
-    app.add_option("--max-bounce", how.max_bounce, "discard paths with more bounces")
-        ->check(CLI::Range(0, 1000))
+    app.add_option("--seed", how.seed, "random seed (spec: the srand seed)")
+        ->check(whole_number(std::numeric_limits<std::uint64_t>::max()))
         ->capture_default_str();
-    app.add_option("--out", how.out, "output folder")->capture_default_str();
+    app.add_option("--max-bounce", how.max_bounce, "discard paths with more bounces")
+        ->check(whole_number(1000))
+        ->capture_default_str();
+    app.add_option("--out", how.out, "output folder (made if missing; checked before tracing)")
+        ->capture_default_str();
     app.add_flag("--lenient", how.lenient, "skip unknown words in the scene with a warning");
     app.add_option("--threads", how.threads, "threads to trace on (0: all cores); keyed photons do not depend on it")
-        ->check(CLI::Range(0u, 4096u))
+        ->check(whole_number(4096))
         ->capture_default_str();
     app.add_option("--streams", how.streams,
                    "random streams: auto (spec on 1 thread: one srand sequence; otherwise keyed), "
@@ -189,6 +215,12 @@ int main(int argc, char** argv) {
         const int status = app.exit(e); // prints help (0) or the error
         return status == 0 ? 0 : 2;
     }
+    // The output folder before any work: a bad --out is an argument error, not a failed run.
+    if (const auto problem = photon::output_folder_problem(how.out)) {
+        std::fprintf(stderr, "photon-shoot: --out: %s\n", problem->c_str());
+        return 2;
+    }
+    const auto made = photon::missing_folders(how.out); // removed again if the run fails
 
     try {
         const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
@@ -203,9 +235,11 @@ int main(int argc, char** argv) {
                                     : run<photon::physical_bundle>(scene, how);
     } catch (const photon::parse_error& e) {
         std::fprintf(stderr, "photon-shoot: %s\n", e.what());
+        photon::remove_empty_folders(made);
         return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "photon-shoot: %s\n", e.what());
+        photon::remove_empty_folders(made);
         return 1;
     }
 }

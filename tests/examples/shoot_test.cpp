@@ -107,3 +107,89 @@ TEST_CASE("photon-shoot: a scene with no light exits 2", "[photon-shoot]") {
     CHECK_FALSE(fs::exists(dir / "out"));
     fs::remove_all(dir);
 }
+
+TEST_CASE("photon-shoot: negative, fractional, hex, overflowing and empty counts exit 2 before tracing",
+          "[photon-shoot][arguments]") {
+    // CLI11 alone wraps -1 into an unsigned (seed 18446744073709551615), reads 0x10 as 16,
+    // saturates what overflows and takes '' as 0; each of these is refused with the option named.
+    const fs::path dir = scratch("bad-numbers");
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt";
+    const std::string out = " --out " + (dir / "out").string();
+    const struct {
+        const char* option;
+        const char* value;
+        const char* range;
+    } cases[] = {
+        {"--seed", "-1", "0 to 18446744073709551615"},
+        {"--seed", "18446744073709551616", "0 to 18446744073709551615"},
+        {"--seed", "0x10", "0 to 18446744073709551615"},
+        {"--seed", "''", "0 to 18446744073709551615"},
+        {"--seed", "1.5", "0 to 18446744073709551615"},
+        {"--caustic", "-1", "0 to 1000000000"},
+        {"--caustic", "1e3", "0 to 1000000000"},
+        {"--caustic", "1000000001", "0 to 1000000000"},
+        {"--global", "ten", "0 to 1000000000"},
+        {"--threads", "-1", "0 to 4096"},
+        {"--threads", "4097", "0 to 4096"},
+        {"--max-bounce", "-1", "0 to 1000"},
+        {"--max-bounce", "2.5", "0 to 1000"},
+    };
+    for (const auto& c : cases) {
+        const auto r = shoot(scene + " " + c.option + " " + c.value + out, dir);
+        INFO(c.option << " " << c.value);
+        CHECK(r.status == 2);
+        const std::string shown = std::string(c.value) == "''" ? "" : c.value;
+        CHECK_THAT(r.err, Catch::Contains(std::string(c.option) + ": expected a whole number from " +
+                                          c.range + ", got '" + shown + "'"));
+        CHECK_THAT(r.out, !Catch::Contains("random streams")); // refused before any tracing
+    }
+    CHECK_FALSE(fs::exists(dir / "out"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: the largest seed is taken as given", "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("largest-seed");
+    const auto r = shoot(std::string(PHOTON_SCENES_DIR) + "/airball.txt --seed 18446744073709551615 "
+                         "--threads 1 --caustic 10 --global 10 --out " + (dir / "out").string(), dir);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("srand(18446744073709551615)"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: an --out that cannot be made or written exits 2 before tracing",
+          "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("bad-out");
+    fs::create_directories(dir);
+    std::ofstream(dir / "file") << "not a folder\n";
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt --caustic 100 --global 100";
+    const fs::path under_file = dir / "file" / "x"; // as --out /etc/passwd/x
+    auto r = shoot(scene + " --out " + under_file.string(), dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out: cannot make '" + under_file.string() + "': '" +
+                                      (dir / "file").string() + "' is not a folder"));
+    CHECK_THAT(r.out, !Catch::Contains("random streams"));
+    r = shoot(scene + " --out " + (dir / "file").string(), dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out: '" + (dir / "file").string() + "' is not a folder"));
+    r = shoot(scene + " --out ''", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out: expected a folder name"));
+    CHECK(slurp(dir / "file") == "not a folder\n");
+    // Nothing left behind: no probe file, no folder.
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        CHECK((name == "file" || name == "stdout" || name == "stderr"));
+    }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: a refused run leaves none of the folders --out would have made",
+          "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("refused-nested");
+    fs::create_directories(dir);
+    std::ofstream(dir / "dark.txt") << "material m { diffuse 1 1 1 }\nplane p { material m }\n";
+    const auto r = shoot((dir / "dark.txt").string() + " --out " + (dir / "a" / "b" / "c").string(), dir);
+    CHECK(r.status == 2);
+    CHECK_FALSE(fs::exists(dir / "a"));
+    fs::remove_all(dir);
+}
