@@ -1,6 +1,8 @@
 // photon-accuracy: the cost/error trade of docs/accuracy.md, measured. Writes three CSV files and
 // prints their tables (markdown); bench/plot_accuracy.py turns the CSVs into docs/images/accuracy.png.
 //   photon-accuracy [--out DIR] [--reference 10000000] [--quick]
+// Every option is checked before any work (exit 2 on a bad one, with the option named); each table
+// is its own function.
 // 1. intersection.csv: float and double, naive and robust sphere quadratic: ns per ray against the
 //    fraction of rays whose closest surface differs from the exact answer, and the median relative
 //    error of the hit distance. Exact answers: the same closest-hit computed in __float128 (113-bit
@@ -126,12 +128,12 @@ intersection_row measure_intersection(const std::string& name, const std::string
         }
     }
     std::sort(errors.begin(), errors.end());
-    const auto timing = bench::time_it(5, [&] {
+    const auto timing = bench::time_interleaved(5, {[&] {
         double sum = 0;
         for (const auto& r : converted)
             if (const auto h = s.closest_hit(r)) sum += double(h->t);
         bench::keep(sum);
-    });
+    }})[0];
     return {name, set, 1e9 * timing.median() / double(rays.size()), double(wrong) / double(rays.size()),
             errors.empty() ? 0.0 : errors[errors.size() / 2]};
 }
@@ -201,19 +203,19 @@ template <class Rng>
 std::vector<rng_row> measure_rng(const std::string& name, std::size_t n) {
     Rng r(1);
     const std::size_t draws = 10 * n;
-    const auto uniform_time = bench::time_it(3, [&] {
+    const auto uniform_time = bench::time_interleaved(3, {[&] {
         double sum = 0;
         for (std::size_t i = 0; i < draws; ++i) sum += r.uniform();
         bench::keep(sum);
-    });
-    const auto stream_time = bench::time_it(3, [&] {
+    }})[0];
+    const auto stream_time = bench::time_interleaved(3, {[&] {
         double sum = 0;
         for (std::size_t i = 0; i < n; ++i) {
             Rng k = Rng::keyed(1, 0, i);
             sum += k.uniform() + k.uniform();
         }
         bench::keep(sum);
-    });
+    }})[0];
     const double per_uniform = 1e9 * uniform_time.median() / double(draws);
     const int seeds = n >= 10'000'000 ? 5 : 2;
     const auto seq = pairs_chi_square<Rng>(false, n, seeds);
@@ -252,27 +254,29 @@ struct floor_grid {
     }
 };
 
-} // namespace
-
-int main(int argc, char** argv) {
+/// The options, each checked before any work (exit 2 on a bad one).
+struct settings {
     std::filesystem::path out = "accuracy-results";
     std::size_t reference_photons = 10'000'000;
     bool quick = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--out" && i + 1 < argc) out = argv[++i];
-        else if (a == "--reference" && i + 1 < argc) reference_photons = std::strtoull(argv[++i], nullptr, 10);
-        else if (a == "--quick") quick = true;
-        else {
-            std::fprintf(stderr, "usage: photon-accuracy [--out DIR] [--reference N] [--quick]\n");
-            return a == "--help" ? 0 : 2;
-        }
-    }
-    if (quick) reference_photons = std::min<std::size_t>(reference_photons, 300'000);
-    std::filesystem::create_directories(out);
-    const bench::scene_t scene = bench::load_scene(PHOTON_SCENES_DIR "/airball.txt");
+};
 
-    // ---- 1. intersection ----------------------------------------------------------------------
+settings parse(int argc, char** argv) {
+    settings s;
+    for (bench::arguments args(argc, argv, "photon-accuracy",
+                               "photon-accuracy [--out DIR] [--reference 10000..100000000] [--quick]");
+         args.next();) {
+        if (args.is("--out")) s.out = args.folder();
+        else if (args.is("--reference")) s.reference_photons = std::size_t(args.whole(10'000, 100'000'000));
+        else if (args.is("--quick")) s.quick = true;
+        else args.unknown();
+    }
+    if (s.quick) s.reference_photons = std::min<std::size_t>(s.reference_photons, 300'000);
+    return s;
+}
+
+/// 1. intersection.csv: each sphere algorithm in float and double against the exact closest hit.
+void intersection_table(const bench::scene_t& scene, const std::filesystem::path& out, bool quick) {
     std::vector<photon::ray_t> recorded;
     {
         const bench::recording_scene recorder{&scene, &recorded};
@@ -306,7 +310,10 @@ int main(int argc, char** argv) {
         }
     }
 
-    // ---- 2. random numbers ----------------------------------------------------------------------
+}
+
+/// 2. rng.csv: spec_rand against pcg32, sequential and keyed.
+void rng_table(const std::filesystem::path& out, bool quick) {
     const std::size_t pairs = quick ? 1'000'000 : 10'000'000;
     std::vector<rng_row> rng_rows = measure_rng<photon::spec_rand>("spec_rand (glibc)", pairs);
     for (auto& r : measure_rng<photon::pcg32>("pcg32", pairs)) rng_rows.push_back(r);
@@ -325,7 +332,10 @@ int main(int argc, char** argv) {
         }
     }
 
-    // ---- 3. photon count against the caustic density error ----------------------------------------
+}
+
+/// 3. density.csv: caustic photons stored against the caustic density's error.
+void density_table(const bench::scene_t& scene, const std::filesystem::path& out, std::size_t reference_photons) {
     using tracer_t = photon::photon_tracer<bench::scene_t>;
     const unsigned threads = photon::hardware_threads();
     double reference_seconds = 0;
@@ -352,5 +362,16 @@ int main(int argc, char** argv) {
         std::printf("| %zu | %.3f | %.3f | %.3f |\n", n, s, error, truth);
     }
     std::printf("| %zu (reference, seed 1) | %.1f | 0 | |\n", reference_photons, reference_seconds);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const settings how = parse(argc, argv);
+    const bench::scene_t scene = bench::load_scene_or_exit("photon-accuracy", PHOTON_SCENES_DIR "/airball.txt");
+    std::filesystem::create_directories(how.out);
+    intersection_table(scene, how.out, how.quick);
+    rng_table(how.out, how.quick);
+    density_table(scene, how.out, how.reference_photons);
     return 0;
 }

@@ -1,18 +1,25 @@
 #pragma once
-// Shared by the benchmark programs: timing with repeats (median and spread), the airball scene,
-// a scene wrapper that records every ray the tracer casts, and the bare closest-hit loop over the
+// Shared by the benchmark programs: their command lines read strictly (every value checked before
+// any work, exit 2 on a bad one), timing with repeats (median and spread), the airball scene, a
+// scene wrapper that records every ray the tracer casts, and the bare closest-hit loop over the
 // same primitives (the limit the library's closest_hit is compared with).
+#include <photon/io/output_folder.hpp>
 #include <photon/photon.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <functional>
 #include <limits>
 #include <optional>
 #include <string>
+#include <system_error>
+#include <utility>
 #include <vector>
 
 namespace bench {
@@ -39,22 +46,6 @@ struct timing {
     [[nodiscard]] double spread_percent() const { return 100.0 * (worst() - best()) / median(); }
 };
 
-/// Times f() `repeats` times.
-template <class F>
-timing time_it(int repeats, F&& f) {
-    timing t;
-    std::vector<double> cpu;
-    for (int i = 0; i < repeats; ++i) {
-        const std::clock_t c0 = std::clock();
-        t.runs.push_back(seconds(f));
-        cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
-    }
-    std::sort(t.runs.begin(), t.runs.end());
-    std::sort(cpu.begin(), cpu.end());
-    t.cpu = cpu[cpu.size() / 2];
-    return t;
-}
-
 /// Keeps a value alive so the optimiser cannot drop the work that made it.
 template <class T>
 inline void keep(const T& value) {
@@ -62,7 +53,8 @@ inline void keep(const T& value) {
 }
 
 /// Times several things in turns (one run of each, then again): a change of load on a shared
-/// machine then falls on all of them alike instead of on whichever ran during it.
+/// machine then falls on all of them alike instead of on whichever ran during it. The one timing
+/// routine of the benchmarks: one thing alone is `time_interleaved(repeats, {job})[0]`.
 inline std::vector<timing> time_interleaved(int repeats, const std::vector<std::function<void()>>& jobs) {
     std::vector<timing> out(jobs.size());
     std::vector<std::vector<double>> cpu(jobs.size());
@@ -82,6 +74,79 @@ inline std::vector<timing> time_interleaved(int repeats, const std::vector<std::
 
 inline scene_t load_scene(const std::string& path) {
     return photon::make_scene<scene_t>(photon::read_scene_file(path));
+}
+
+/// A benchmark's command line, read strictly before any work: an unknown option, a missing value
+/// or a value out of its range prints what was expected and exits 2; `--help` prints the usage
+/// and exits 0.
+///   for (bench::arguments args(argc, argv, "photon-bench", usage); args.next();)
+///       if (args.is("--repeats")) s.repeats = int(args.whole(1, 1000));
+///       else args.unknown();
+class arguments {
+public:
+    arguments(int argc, char** argv, std::string program, std::string usage)
+        : argc_(argc), argv_(argv), program_(std::move(program)), usage_(std::move(usage)) {}
+
+    /// Moves to the next option; false after the last.
+    bool next() {
+        current_ = ++i_;
+        return i_ < argc_;
+    }
+    /// The current option is `name`.
+    [[nodiscard]] bool is(const char* name) const { return option() == name; }
+    /// The value after the current option.
+    std::string value() {
+        if (i_ + 1 >= argc_) fail("needs a value");
+        return argv_[++i_];
+    }
+    /// The value after the current option as a whole decimal number in [least, most].
+    std::uint64_t whole(std::uint64_t least, std::uint64_t most) {
+        const std::string text = value();
+        std::uint64_t v = 0;
+        const char* const end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || ec != std::errc{} || ptr != end || v < least || v > most)
+            fail("expected a whole number from " + std::to_string(least) + " to " +
+                 std::to_string(most) + ", got '" + text + "'");
+        return v;
+    }
+    /// The value after the current option as a folder that can be made and written in.
+    std::string folder() {
+        std::string dir = value();
+        if (const auto problem = photon::output_folder_problem(dir)) fail(*problem);
+        return dir;
+    }
+    /// The current option is none of the program's: usage, and exit 0 for --help, 2 otherwise.
+    [[noreturn]] void unknown() const {
+        const bool help = is("--help") || is("-h");
+        if (!help) std::fprintf(stderr, "%s: unknown option '%s'\n", program_.c_str(), option().c_str());
+        std::fprintf(help ? stdout : stderr, "usage: %s\n", usage_.c_str());
+        std::exit(help ? 0 : 2);
+    }
+    /// Prints `program: option: message` and exits 2.
+    [[noreturn]] void fail(const std::string& message) const {
+        std::fprintf(stderr, "%s: %s: %s\n", program_.c_str(), option().c_str(), message.c_str());
+        std::exit(2);
+    }
+
+private:
+    [[nodiscard]] std::string option() const { return argv_[current_]; }
+    int argc_;
+    char** argv_;
+    int i_ = 0;       ///< the last argument read
+    int current_ = 0; ///< the option being read
+    std::string program_, usage_;
+};
+
+/// The scene of a benchmark, read before any work; a bad scene prints its error and exits 2.
+inline scene_t load_scene_or_exit(const char* program, const std::string& path) {
+    try {
+        return load_scene(path);
+    } catch (const photon::parse_error& e) {
+        std::fprintf(stderr, "%s: %s\n", program, e.what());
+        std::exit(2);
+    }
 }
 
 /// A traceable scene that forwards to another and appends every ray cast to `rays`.

@@ -1,11 +1,12 @@
 // photon-bench: every speed comparison of docs/performance.md, side by side in one run, as ratios.
 //   photon-bench [--scene scenes/airball.txt] [--repeats 5] [--photons 250000] [--tmp DIR]
+// Every option is checked before any work (exit 2 on a bad one, with the option named).
 // Each line: the fastest and the median of the repeats, "spread" = (slowest - fastest) / median, and
 // "cpu" = the median processor time of all threads (std::clock). Rates and ratios use the fastest
 // repeat, the one least disturbed by other work on a shared machine; configurations being compared
-// run in turns (time_interleaved) so a change of load falls on all alike. On a busy machine
-// wall-clock speed-ups shrink but cpu stays what the work costs.
-// Tables:
+// run in turns (time_interleaved, the one timing routine) so a change of load falls on all alike.
+// On a busy machine wall-clock speed-ups shrink but cpu stays what the work costs.
+// Tables (each its own function):
 //   1. photons stored per second on the scene, spec and physical bundles, 1 thread and all;
 //   2. ns per ray of scene::closest_hit against a bare loop over the same primitives, on the rays
 //      the spec run casts (recorded);
@@ -34,25 +35,18 @@ struct settings {
     std::string tmp = "/tmp/photon-bench";
 };
 
+/// The options, each checked before any work (exit 2 on a bad one).
 settings parse(int argc, char** argv) {
     settings s;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        const auto value = [&]() -> std::string {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "photon-bench: %s needs a value\n", a.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        if (a == "--scene") s.scene = value();
-        else if (a == "--repeats") s.repeats = std::max(1, std::atoi(value().c_str()));
-        else if (a == "--photons") s.photons = std::strtoull(value().c_str(), nullptr, 10);
-        else if (a == "--tmp") s.tmp = value();
-        else {
-            std::fprintf(stderr, "usage: photon-bench [--scene FILE] [--repeats N] [--photons N] [--tmp DIR]\n");
-            std::exit(a == "--help" || a == "-h" ? 0 : 2);
-        }
+    for (bench::arguments args(argc, argv, "photon-bench",
+                               "photon-bench [--scene FILE] [--repeats 1..1000] "
+                               "[--photons 1..100000000] [--tmp DIR]");
+         args.next();) {
+        if (args.is("--scene")) s.scene = args.value();
+        else if (args.is("--repeats")) s.repeats = int(args.whole(1, 1000));
+        else if (args.is("--photons")) s.photons = std::size_t(args.whole(1, 100'000'000));
+        else if (args.is("--tmp")) s.tmp = args.folder();
+        else args.unknown();
     }
     return s;
 }
@@ -160,22 +154,32 @@ std::string read_bytes(const std::filesystem::path& path) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-} // namespace
+/// What every table needs.
+struct context {
+    const settings& how;
+    const bench::scene_t& scene;
+    unsigned all;                  ///< hardware threads
+    std::filesystem::path dir;     ///< scratch folder
+    double stored;                 ///< photons stored per run
+    std::string n_threads;         ///< "N threads"
+};
 
-int main(int argc, char** argv) {
-    const settings how = parse(argc, argv);
-    const bench::scene_t scene = bench::load_scene(how.scene);
-    const unsigned all = photon::hardware_threads();
-    const std::filesystem::path dir = how.tmp;
-    std::filesystem::create_directories(dir);
-    const double stored = 2.0 * double(how.photons);
+/// Table 2's rays and its bare loop, which table 3 compares with.
+struct casting {
+    double n_rays;
+    bench::timing bare_hits;
+    [[nodiscard]] std::string per_ray(const bench::timing& t) const {
+        return fmt("%.1f ns/ray", 1e9 * t.best() / n_rays);
+    }
+};
 
-    std::printf("photon-bench: %s, %zu caustic + %zu global photons, %d repeats, %u hardware threads\n",
-                how.scene.c_str(), how.photons, how.photons, how.repeats, all);
-    std::printf("%-44s %11s %11s %7s %11s  %-16s %s\n", "", "fastest", "median", "spread", "cpu", "rate",
-                "ratio (of the fastest runs)");
-
-    // ---- 1. photons stored per second ----------------------------------------------------------
+/// 1. photons stored per second.
+void shoot_table(const context& c) {
+    const settings& how = c.how;
+    const unsigned all = c.all;
+    const double stored = c.stored;
+    const auto& scene = c.scene;
+    const std::string& n_threads = c.n_threads;
     rule();
     std::printf("1. shoot(): photons stored per second\n");
     using sm = photon::stream_mode;
@@ -188,7 +192,6 @@ int main(int argc, char** argv) {
     const auto& [spec_seq, spec_key1, spec_keyn, phys_1, phys_n] =
         std::tie(shoots[0], shoots[1], shoots[2], shoots[3], shoots[4]);
     const auto per_second = [&](const bench::timing& t) { return fmt("%.2f M/s", stored / t.best() / 1e6); };
-    const std::string n_threads = std::to_string(all) + " threads";
     row("spec, sequential (one srand), 1 thread", spec_seq, per_second(spec_seq), "1 (reference)");
     row("spec, keyed, 1 thread", spec_key1, per_second(spec_key1),
         fmt("%.2fx the sequential time", spec_key1.best() / spec_seq.best()));
@@ -198,8 +201,12 @@ int main(int argc, char** argv) {
     row("physical, keyed, 1 thread", phys_1, per_second(phys_1), "1 (reference)");
     row(("physical, keyed, " + n_threads).c_str(), phys_n, per_second(phys_n),
         fmt("%.2fx faster than 1 thread", phys_1.best() / phys_n.best()));
+}
 
-    // ---- 2. closest hit: library against the bare loop ------------------------------------------
+/// 2. closest hit: library against the bare loop, on the rays the spec run casts.
+casting closest_hit_table(const context& c) {
+    const settings& how = c.how;
+    const auto& scene = c.scene;
     rule();
     std::vector<photon::ray_t> rays;
     {
@@ -217,25 +224,41 @@ int main(int argc, char** argv) {
         const auto b = bare.closest_hit(r);
         if ((a ? int(a->surface) : -1) != b.surface || (a && a->point != b.point)) ++disagree;
     }
-    const auto library_hits = bench::time_it(how.repeats, [&] {
-        double sum = 0.0;
-        for (const auto& r : rays)
-            if (const auto h = scene.closest_hit(r)) sum += h->t + h->point.x + h->normal.y;
-        bench::keep(sum);
-    });
-    const auto bare_hits = bench::time_it(how.repeats, [&] {
-        double sum = 0.0;
-        for (const auto& r : rays)
-            if (const auto h = bare.closest_hit(r); h.surface >= 0) sum += h.t + h.point.x + h.normal.y;
-        bench::keep(sum);
-    });
-    const auto per_ray = [&](const bench::timing& t) { return fmt("%.1f ns/ray", 1e9 * t.best() / n_rays); };
+    const auto hits = bench::time_interleaved(how.repeats, {[&] {
+                                                                double sum = 0.0;
+                                                                for (const auto& r : rays)
+                                                                    if (const auto h = scene.closest_hit(r))
+                                                                        sum += h->t + h->point.x + h->normal.y;
+                                                                bench::keep(sum);
+                                                            },
+                                                            [&] {
+                                                                double sum = 0.0;
+                                                                for (const auto& r : rays)
+                                                                    if (const auto h = bare.closest_hit(r);
+                                                                        h.surface >= 0)
+                                                                        sum += h.t + h.point.x + h.normal.y;
+                                                                bench::keep(sum);
+                                                            }});
+    const auto& [library_hits, bare_hits] = std::tie(hits[0], hits[1]);
+    const casting cast{n_rays, bare_hits};
+    const auto per_ray = [&](const bench::timing& t) { return cast.per_ray(t); };
     row("bare loop over the same primitives (limit)", bare_hits, per_ray(bare_hits), "1 (reference)");
     row("scene::closest_hit", library_hits, per_ray(library_hits),
         fmt("%.2fx the bare loop", library_hits.best() / bare_hits.best()) +
             fmt(" (%.0f rays disagree)", double(disagree)));
+    return cast;
+}
 
-    // ---- 3. the whole spec run against bare ray casting -------------------------------------------
+/// 3. the whole spec run against bare ray casting.
+void spec_run_table(const context& c, const casting& cast) {
+    const settings& how = c.how;
+    const auto& scene = c.scene;
+    const unsigned all = c.all;
+    const std::filesystem::path& dir = c.dir;
+    const std::string& n_threads = c.n_threads;
+    const double n_rays = cast.n_rays;
+    const bench::timing& bare_hits = cast.bare_hits;
+    const auto per_ray = [&](const bench::timing& t) { return cast.per_ray(t); };
     rule();
     std::printf("3. the spec run (shoot + 3 photon files written) against casting its rays, one thread\n");
     const auto runs = bench::time_interleaved(how.repeats, {[&] { spec_run<photon::spec_bundle>(scene, how, 1, dir); },
@@ -252,15 +275,15 @@ int main(int argc, char** argv) {
         for (const auto& p : r.caustic.photons) caustic_points.push_back(p.position());
         for (const auto& p : r.global.photons) global_points.push_back(p.position());
     }
-    const auto directions = bench::time_it(how.repeats, [&] {
+    const auto directions = bench::time_interleaved(how.repeats, {[&] {
         photon::spec_rand rng(1);
         double sum = 0.0;
         for (std::uint64_t i = 0; i < emitted; ++i) sum += glm::normalize(photon::genrand_hemisphere(rng)).x;
         bench::keep(sum);
-    });
+    }})[0];
     std::vector<char> scratch;
     scratch.resize((caustic_points.size() + global_points.size()) * 3 * 25 + 16);
-    const auto raw_files = bench::time_it(how.repeats, [&] { // formatted once, as photon-shoot does
+    const auto raw_files = bench::time_interleaved(how.repeats, {[&] { // formatted once, as photon-shoot does
         char* const begin = scratch.data();
         char* const end = scratch.data() + scratch.size();
         char* const middle = raw_format_at(caustic_points, begin, end);
@@ -268,7 +291,7 @@ int main(int argc, char** argv) {
         raw_file(dir / "raw-caustic.txt", begin, std::size_t(middle - begin));
         raw_file(dir / "raw-global.txt", middle, std::size_t(last - middle));
         raw_file(dir / "raw-photons.txt", begin, std::size_t(last - begin));
-    });
+    }})[0];
     const double floor_seconds = bare_hits.best() + directions.best() + raw_files.best();
     row("bare ray casting of the same rays", bare_hits, per_ray(bare_hits), "1 (reference)");
     row("  + bare spec directions of emitted photons", directions, fmt("%.1f ns/photon", 1e9 * directions.best() / double(emitted)),
@@ -282,8 +305,13 @@ int main(int argc, char** argv) {
             fmt("%.2fx the floor", run_1.best() / floor_seconds));
     row(("spec run, " + n_threads + " (keyed)").c_str(), run_n, fmt("%.0f ns/ray", 1e9 * run_n.best() / n_rays),
         fmt("%.2fx faster than 1 thread", run_1.best() / run_n.best()));
+}
 
-    // ---- 4. photon files ---------------------------------------------------------------------------
+/// 4. photon files written and read against raw to_chars + fwrite / fread + from_chars.
+void file_table(const context& c) {
+    const settings& how = c.how;
+    const auto& scene = c.scene;
+    const std::filesystem::path& dir = c.dir;
     rule();
     photon::photon_tracer<bench::scene_t, photon::spec_bundle> tracer(scene, {.seed = 1});
     const auto caustic = tracer.shoot_caustic(how.photons);
@@ -317,6 +345,25 @@ int main(int argc, char** argv) {
     row("read_positions (checked, positioned errors)", lib_r, per_mb(lib_r),
         fmt("%.2fx the raw read", lib_r.best() / raw_r.best()) +
             (lib_points == points && raw_points == points ? ", round trip exact" : ", ROUND TRIP DIFFERS"));
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const settings how = parse(argc, argv);
+    const bench::scene_t scene = bench::load_scene_or_exit("photon-bench", how.scene);
+    const unsigned all = photon::hardware_threads();
+    const std::filesystem::path dir = how.tmp;
+    std::filesystem::create_directories(dir);
+    const context c{how, scene, all, dir, 2.0 * double(how.photons), std::to_string(all) + " threads"};
+
+    std::printf("photon-bench: %s, %zu caustic + %zu global photons, %d repeats, %u hardware threads\n",
+                how.scene.c_str(), how.photons, how.photons, how.repeats, all);
+    std::printf("%-44s %11s %11s %7s %11s  %-16s %s\n", "", "fastest", "median", "spread", "cpu", "rate",
+                "ratio (of the fastest runs)");
+    shoot_table(c);
+    spec_run_table(c, closest_hit_table(c));
+    file_table(c);
     rule();
     return 0;
 }

@@ -3,3 +3,10 @@ if(TARGET photon-shoot)
   target_compile_definitions(test_examples PRIVATE PHOTON_SHOOT="$<TARGET_FILE:photon-shoot>")
   add_dependencies(test_examples photon-shoot)
 endif()
+# bench/ is added after tests/, so its targets are named, not tested for.
+if(PHOTON_BUILD_BENCH)
+  photon_add_test(test_bench_arguments bench_arguments_test.cpp)
+  target_compile_definitions(test_bench_arguments PRIVATE
+    PHOTON_BENCH="$<TARGET_FILE:photon-bench>" PHOTON_ACCURACY="$<TARGET_FILE:photon-accuracy>")
+  add_dependencies(test_bench_arguments photon-bench photon-accuracy)
+endif()

@@ -1,0 +1,107 @@
+// The benchmark programs as a user runs them: every option checked before any work. A bad value
+// exits 2 with the option named and prints nothing on stdout (no table started), --help exits 0.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct run_result {
+    int status;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+run_result run(const std::string& program, const std::string& arguments, const fs::path& dir) {
+    fs::create_directories(dir);
+    const std::string command = program + " " + arguments + " >" + (dir / "stdout").string() + " 2>" +
+                                (dir / "stderr").string();
+    const int raw = std::system(command.c_str());
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("photon-bench-arguments-" + name);
+    fs::remove_all(dir);
+    return dir;
+}
+
+struct refusal {
+    const char* arguments;
+    const char* message; ///< what stderr must contain
+};
+
+void check_refusals(const std::string& program, const fs::path& dir, std::initializer_list<refusal> cases) {
+    for (const auto& c : cases) {
+        INFO(program << " " << c.arguments);
+        const auto r = run(program, c.arguments, dir);
+        CHECK(r.status == 2);
+        CHECK_THAT(r.err, Catch::Contains(c.message));
+        CHECK(r.out.empty());
+    }
+}
+} // namespace
+
+TEST_CASE("photon-bench refuses bad options before any work", "[bench][arguments]") {
+    const fs::path dir = scratch("photon-bench");
+    fs::create_directories(dir);
+    std::ofstream(dir / "file") << "x\n";
+    const std::string tmp_under_file = (dir / "file" / "tmp").string();
+    const std::string cannot_make = "--tmp: cannot make '" + tmp_under_file + "'";
+    check_refusals(PHOTON_BENCH, dir,
+                   {{"--repeats 0", "--repeats: expected a whole number from 1 to 1000, got '0'"},
+                    {"--repeats -1", "--repeats: expected a whole number from 1 to 1000, got '-1'"},
+                    {"--repeats five", "--repeats: expected a whole number from 1 to 1000, got 'five'"},
+                    {"--photons -5", "--photons: expected a whole number from 1 to 100000000, got '-5'"},
+                    {"--photons 2.5e5", "--photons: expected a whole number from 1 to 100000000, got '2.5e5'"},
+                    {"--photons 100000001", "--photons: expected a whole number from 1 to 100000000"},
+                    {"--photons", "--photons: needs a value"},
+                    {"--scene /nonexistent/scene.txt", "/nonexistent/scene.txt: cannot open scene file"},
+                    {"--tmp ''", "--tmp: expected a folder name"},
+                    {"--threads 2", "unknown option '--threads'"}});
+    const auto r = run(PHOTON_BENCH, "--tmp " + tmp_under_file, dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(cannot_make));
+    CHECK(slurp(dir / "file") == "x\n");
+    CHECK(run(PHOTON_BENCH, "--help", dir).status == 0);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-bench runs every table with small valid options", "[bench][arguments]") {
+    const fs::path dir = scratch("photon-bench-ok");
+    const auto r = run(PHOTON_BENCH, "--photons 300 --repeats 1 --tmp " + (dir / "tmp").string(), dir);
+    REQUIRE(r.status == 0);
+    for (const char* table : {"1. shoot()", "2. closest hit", "3. the spec run", "4. photon files"})
+        CHECK_THAT(r.out, Catch::Contains(table));
+    CHECK_THAT(r.out, Catch::Contains("same bytes"));
+    CHECK_THAT(r.out, Catch::Contains("round trip exact"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-accuracy refuses bad options before any work", "[bench][arguments]") {
+    const fs::path dir = scratch("photon-accuracy");
+    fs::create_directories(dir);
+    std::ofstream(dir / "file") << "x\n";
+    check_refusals(PHOTON_ACCURACY, dir,
+                   {{"--reference 5", "--reference: expected a whole number from 10000 to 100000000, got '5'"},
+                    {"--reference -1", "--reference: expected a whole number from 10000 to 100000000, got '-1'"},
+                    {"--reference 1e7", "--reference: expected a whole number from 10000 to 100000000, got '1e7'"},
+                    {"--reference", "--reference: needs a value"},
+                    {"--out", "--out: needs a value"},
+                    {"--quick --fast", "unknown option '--fast'"}});
+    const std::string under_file = (dir / "file" / "results").string();
+    const auto r = run(PHOTON_ACCURACY, "--quick --out " + under_file, dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out: cannot make '" + under_file + "'"));
+    CHECK(run(PHOTON_ACCURACY, "--help", dir).status == 0);
+    fs::remove_all(dir);
+}
