@@ -61,9 +61,11 @@ template <class V>
     }
     if (text.empty()) return number_status::not_a_number;
     const char* const end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, out);
+    V value{};
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
     if (ec == std::errc::invalid_argument || ptr != end) return number_status::not_a_number;
     if (ec == std::errc::result_out_of_range) return number_status::out_of_range;
+    out = value;
     return number_status::ok;
 }
 
