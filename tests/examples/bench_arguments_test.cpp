@@ -1,39 +1,20 @@
 // The benchmark programs as a user runs them: every option checked before any work. A bad value
 // exits 2 with the option named and prints nothing on stdout (no table started), --help exits 0.
+#include "run_program.hpp"
+
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
+using photon::test::run;
+using photon::test::slurp;
 
 namespace {
-struct run_result {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-run_result run(const std::string& program, const std::string& arguments, const fs::path& dir) {
-    fs::create_directories(dir);
-    const std::string command = program + " " + arguments + " >" + (dir / "stdout").string() + " 2>" +
-                                (dir / "stderr").string();
-    const int raw = std::system(command.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
-}
-
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("photon-bench-arguments-" + name);
-    fs::remove_all(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return photon::test::scratch("photon-bench-arguments-" + name); }
 
 struct refusal {
     const char* arguments;

@@ -1,41 +1,25 @@
 // photon-shoot as a user runs it: the files it writes, its exit status on bad input, and that a
 // failed run leaves nothing behind.
+#include "run_program.hpp"
+
 #include <photon/io/photon_file.hpp>
 
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
+using photon::test::run_result;
+using photon::test::slurp;
 
 namespace {
-struct run_result {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 run_result shoot(const std::string& arguments, const fs::path& dir) {
-    fs::create_directories(dir);
-    const std::string command = std::string(PHOTON_SHOOT) + " " + arguments + " >" +
-                                (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
-    const int raw = std::system(command.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
+    return photon::test::run(PHOTON_SHOOT, arguments, dir);
 }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("photon-shoot-test-" + name);
-    fs::remove_all(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return photon::test::scratch("photon-shoot-test-" + name); }
 } // namespace
 
 TEST_CASE("photon-shoot writes the six files and reports each pass", "[photon-shoot]") {

@@ -174,19 +174,24 @@ private:
 /// The grammar of the blocks whose value is `Value` (a `camera`, a `sphere_description`, ...).
 /// Each specialisation has `kind` (the block's word), `attributes` (its attribute words for
 /// messages, `material` of objects aside), a `value` filled while reading, `read(in, attr)` (reads
-/// the values after `attr` into `value`; false when the kind has no such attribute) and
-/// `finish(in, b)` (checks once the block's `}` is read).
+/// the values after `attr` into `value`; false when the kind has no such attribute) and, if the
+/// block has checks that need all of it, `finish(in, b)` (run once its `}` is read).
 template <class Value>
 struct block_grammar;
 
 /// A block kind the parser can read: `block_grammar<Value>` has what its comment lists.
 template <class Value>
 concept readable_block = requires(block_grammar<Value> g, block_reader& in,
-                                  const scene_token& attr, const block& b) {
+                                  const scene_token& attr) {
     { block_grammar<Value>::kind } -> std::convertible_to<std::string_view>;
     { block_grammar<Value>::attributes } -> std::convertible_to<std::string_view>;
     { g.value } -> std::convertible_to<Value>;
     { g.read(in, attr) } -> std::same_as<bool>;
+};
+
+/// `block_grammar<Value>` has a `finish(in, b)`.
+template <class Value>
+concept finished_block = requires(block_grammar<Value> g, block_reader& in, const block& b) {
     g.finish(in, b);
 };
 

@@ -40,7 +40,6 @@ struct block_grammar<camera> {
         }
         return true;
     }
-    void finish(const block_reader&, const block&) const noexcept {}
 
 private:
     /// One side of `pixeldim`. The spec rejects <= 0; we also reject 1, because pixel (i, j) is

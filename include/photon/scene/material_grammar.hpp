@@ -61,7 +61,6 @@ struct block_grammar<light> {
         else return false;
         return true;
     }
-    void finish(const block_reader&, const block&) const noexcept {}
 };
 
 } // namespace photon

@@ -200,7 +200,7 @@ private:
                                   std::string(is_object<V> ? "material, " : "") +
                                       std::string(block_grammar<V>::attributes) + " or '}'");
         }
-        grammar.finish(in_, b);
+        if constexpr (finished_block<V>) grammar.finish(in_, b);
         if constexpr (is_object<V>) {
             add_object(b, m, std::move(grammar.value));
         } else {

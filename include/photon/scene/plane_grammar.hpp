@@ -31,7 +31,6 @@ struct block_grammar<plane_description> {
         else return false;
         return true;
     }
-    void finish(const block_reader&, const block&) const noexcept {}
 };
 
 } // namespace photon

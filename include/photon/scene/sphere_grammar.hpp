@@ -30,7 +30,6 @@ struct block_grammar<sphere_description> {
         else return false;
         return true;
     }
-    void finish(const block_reader&, const block&) const noexcept {}
 };
 
 } // namespace photon
