@@ -75,15 +75,12 @@ inline constexpr bool is_alternative = false;
 template <class V, class... A>
 inline constexpr bool is_alternative<V, std::variant<A...>> = (std::is_same_v<V, A> || ...);
 
-template <class Variant, class Kinds>
-inline constexpr bool all_listed = false;
-template <class... A, class Kinds>
-inline constexpr bool all_listed<std::variant<A...>, Kinds> = (is_alternative<A, Kinds> && ...);
-
-/// Every object kind has a grammar in the table (the table lists them as a variant does).
+/// Every object kind (alternative of `object_geometry`) is one of the kinds K.
 template <class... K>
 consteval bool lists_every_object(std::tuple<K...>*) {
-    return all_listed<object_geometry, std::variant<K...>>;
+    return []<class... A>(std::variant<A...>*) {
+        return (is_alternative<A, std::variant<K...>> && ...);
+    }(static_cast<object_geometry*>(nullptr));
 }
 static_assert(lists_every_object(static_cast<block_kinds*>(nullptr)),
               "photon::block_kinds must list every alternative of photon::object_geometry");
