@@ -177,3 +177,22 @@ TEST_CASE("photon-shoot: a refused run leaves none of the folders --out would ha
     CHECK_FALSE(fs::exists(dir / "a"));
     fs::remove_all(dir);
 }
+
+TEST_CASE("photon-shoot: unknown options and values exit 2 with the option named", "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("unknown");
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt --out " + (dir / "out").string();
+    auto r = shoot(scene + " --streams sideways", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--streams: sideways not in {auto,sequential,keyed}"));
+    r = shoot(scene + " --policy jensen", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--policy"));
+    r = shoot(scene + " --photons 10", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--photons"));
+    r = shoot(scene + " --seed", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--seed"));
+    CHECK_FALSE(fs::exists(dir / "out"));
+    fs::remove_all(dir);
+}
