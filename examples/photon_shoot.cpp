@@ -158,6 +158,7 @@ int run(const scene_type& scene, const settings& how) {
 
 } // namespace
 
+namespace {
 /// A whole decimal number from 0 to `most`, checked on the text before CLI11 converts it: CLI11
 /// alone wraps `-1` into an unsigned (seed 18446744073709551615), reads `0x10` as 16, saturates
 /// what overflows and takes '' as 0.
@@ -174,6 +175,7 @@ CLI::Validator whole_number(std::uint64_t most) {
         },
         "0.." + std::to_string(most), "whole number");
 }
+} // namespace
 
 int main(int argc, char** argv) {
     settings how;
