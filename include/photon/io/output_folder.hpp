@@ -17,6 +17,19 @@
 
 namespace photon {
 
+namespace detail {
+/// `'s'`, appended piece by piece: `"'" + s + "'"` trips GCC 12's -Wrestrict false positive.
+inline std::string quoted_path(const std::filesystem::path& p) {
+    const std::string s = p.string();
+    std::string q;
+    q.reserve(s.size() + 2);
+    q += '\'';
+    q += s;
+    q += '\'';
+    return q;
+}
+} // namespace detail
+
 /// The folders that `std::filesystem::create_directories(dir)` would make, innermost first.
 [[nodiscard]] inline std::vector<std::filesystem::path> missing_folders(
     const std::filesystem::path& dir) {
@@ -36,17 +49,17 @@ namespace photon {
     const std::filesystem::path& dir) {
     namespace fs = std::filesystem;
     if (dir.empty()) return "expected a folder name, got ''";
-    const std::string wanted = "'" + dir.string() + "'";
+    const std::string wanted = detail::quoted_path(dir);
     const auto missing = missing_folders(dir);
     fs::path existing = missing.empty() ? dir : missing.back().parent_path();
     if (existing.empty()) existing = ".";
     std::error_code ec;
     const fs::file_status status = fs::status(existing, ec);
-    if (ec) return "cannot look at '" + existing.string() + "': " + ec.message();
+    if (ec) return "cannot look at " + detail::quoted_path(existing) + ": " + ec.message();
     if (!fs::is_directory(status))
         return missing.empty() ? wanted + " is not a folder"
-                               : "cannot make " + wanted + ": '" + existing.string() +
-                                     "' is not a folder";
+                               : "cannot make " + wanted + ": " + detail::quoted_path(existing) +
+                                     " is not a folder";
     // A name no one else uses: a random 64-bit tag.
     std::random_device entropy;
     const std::uint64_t tag = (std::uint64_t(entropy()) << 32) ^ entropy();
@@ -56,7 +69,7 @@ namespace photon {
     const int error = errno;
     if (!fs::exists(probe, ec))
         return (missing.empty() ? "cannot write in " + wanted
-                                : "cannot make " + wanted + " in '" + existing.string() + "'") +
+                                : "cannot make " + wanted + " in " + detail::quoted_path(existing)) +
                (error != 0 ? ": " + std::generic_category().message(error) : std::string());
     fs::remove(probe, ec);
     return std::nullopt;
