@@ -9,3 +9,10 @@ if(TARGET photon-shoot AND TARGET photon-maps)
                                                         PHOTON_MAPS="$<TARGET_FILE:photon-maps>")
   add_dependencies(test_examples_maps photon-shoot photon-maps)
 endif()
+# bench/ is added after tests/, so its targets are named, not tested for.
+if(PHOTON_BUILD_BENCH)
+  photon_add_test(test_bench_arguments bench_arguments_test.cpp)
+  target_compile_definitions(test_bench_arguments PRIVATE
+    PHOTON_BENCH="$<TARGET_FILE:photon-bench>" PHOTON_ACCURACY="$<TARGET_FILE:photon-accuracy>")
+  add_dependencies(test_bench_arguments photon-bench photon-accuracy)
+endif()

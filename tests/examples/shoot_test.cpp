@@ -1,41 +1,25 @@
 // photon-shoot as a user runs it: the files it writes, its exit status on bad input, and that a
 // failed run leaves nothing behind.
+#include "run_program.hpp"
+
 #include <photon/io/photon_file.hpp>
 
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
+using photon::test::run_result;
+using photon::test::slurp;
 
 namespace {
-struct run_result {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 run_result shoot(const std::string& arguments, const fs::path& dir) {
-    fs::create_directories(dir);
-    const std::string command = std::string(PHOTON_SHOOT) + " " + arguments + " >" +
-                                (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
-    const int raw = std::system(command.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
+    return photon::test::run(PHOTON_SHOOT, arguments, dir);
 }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("photon-shoot-test-" + name);
-    fs::remove_all(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return photon::test::scratch("photon-shoot-test-" + name); }
 } // namespace
 
 TEST_CASE("photon-shoot writes the six files and reports each pass", "[photon-shoot]") {
@@ -104,6 +88,111 @@ TEST_CASE("photon-shoot: a scene with no light exits 2", "[photon-shoot]") {
     const auto r = shoot((dir / "dark.txt").string() + " --out " + (dir / "out").string(), dir);
     CHECK(r.status == 2);
     CHECK_THAT(r.err, Catch::Contains("no light"));
+    CHECK_FALSE(fs::exists(dir / "out"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: negative, fractional, hex, overflowing and empty counts exit 2 before tracing",
+          "[photon-shoot][arguments]") {
+    // CLI11 alone wraps -1 into an unsigned (seed 18446744073709551615), reads 0x10 as 16,
+    // saturates what overflows and takes '' as 0; each of these is refused with the option named.
+    const fs::path dir = scratch("bad-numbers");
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt";
+    const std::string out = " --out " + (dir / "out").string();
+    const struct {
+        const char* option;
+        const char* value;
+        const char* range;
+    } cases[] = {
+        {"--seed", "-1", "0 to 18446744073709551615"},
+        {"--seed", "18446744073709551616", "0 to 18446744073709551615"},
+        {"--seed", "0x10", "0 to 18446744073709551615"},
+        {"--seed", "''", "0 to 18446744073709551615"},
+        {"--seed", "1.5", "0 to 18446744073709551615"},
+        {"--caustic", "-1", "0 to 1000000000"},
+        {"--caustic", "1e3", "0 to 1000000000"},
+        {"--caustic", "1000000001", "0 to 1000000000"},
+        {"--global", "ten", "0 to 1000000000"},
+        {"--threads", "-1", "0 to 4096"},
+        {"--threads", "4097", "0 to 4096"},
+        {"--max-bounce", "-1", "0 to 1000"},
+        {"--max-bounce", "2.5", "0 to 1000"},
+    };
+    for (const auto& c : cases) {
+        const auto r = shoot(scene + " " + c.option + " " + c.value + out, dir);
+        INFO(c.option << " " << c.value);
+        CHECK(r.status == 2);
+        const std::string shown = std::string(c.value) == "''" ? "" : c.value;
+        CHECK_THAT(r.err, Catch::Contains(std::string(c.option) + ": expected a whole number from " +
+                                          c.range + ", got '" + shown + "'"));
+        CHECK_THAT(r.out, !Catch::Contains("random streams")); // refused before any tracing
+    }
+    CHECK_FALSE(fs::exists(dir / "out"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: the largest seed is taken as given", "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("largest-seed");
+    const auto r = shoot(std::string(PHOTON_SCENES_DIR) + "/airball.txt --seed 18446744073709551615 "
+                         "--threads 1 --caustic 10 --global 10 --out " + (dir / "out").string(), dir);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("srand(18446744073709551615)"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: an --out that cannot be made or written exits 2 before tracing",
+          "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("bad-out");
+    fs::create_directories(dir);
+    std::ofstream(dir / "file") << "not a folder\n";
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt --caustic 100 --global 100";
+    const fs::path under_file = dir / "file" / "x"; // as --out /etc/passwd/x
+    auto r = shoot(scene + " --out " + under_file.string(), dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out: cannot make '" + under_file.string() + "': '" +
+                                      (dir / "file").string() + "' is not a folder"));
+    CHECK_THAT(r.out, !Catch::Contains("random streams"));
+    r = shoot(scene + " --out " + (dir / "file").string(), dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out: '" + (dir / "file").string() + "' is not a folder"));
+    r = shoot(scene + " --out ''", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--out: expected a folder name"));
+    CHECK(slurp(dir / "file") == "not a folder\n");
+    // Nothing left behind: no probe file, no folder.
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        CHECK((name == "file" || name == "stdout" || name == "stderr"));
+    }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: a refused run leaves none of the folders --out would have made",
+          "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("refused-nested");
+    fs::create_directories(dir);
+    std::ofstream(dir / "dark.txt") << "material m { diffuse 1 1 1 }\nplane p { material m }\n";
+    const auto r = shoot((dir / "dark.txt").string() + " --out " + (dir / "a" / "b" / "c").string(), dir);
+    CHECK(r.status == 2);
+    CHECK_FALSE(fs::exists(dir / "a"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-shoot: unknown options and values exit 2 with the option named", "[photon-shoot][arguments]") {
+    const fs::path dir = scratch("unknown");
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt --out " + (dir / "out").string();
+    auto r = shoot(scene + " --streams sideways", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--streams: sideways not in {auto,sequential,keyed}"));
+    r = shoot(scene + " --policy jensen", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--policy"));
+    r = shoot(scene + " --photons 10", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--photons"));
+    r = shoot(scene + " --seed", dir);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--seed"));
     CHECK_FALSE(fs::exists(dir / "out"));
     fs::remove_all(dir);
 }
