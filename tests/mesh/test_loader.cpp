@@ -116,8 +116,19 @@ TEST_CASE("mesh block errors are parse errors at the block", "[mesh][loader]") {
     CHECK(error_of(g) == "scene.txt:7:1: mesh 'gem': every face of '" + g.resolved_file +
                              "' is degenerate (2 skipped)");
     g.resolved_file = s.write("bad.ply", "ply\nformat nonsense\n").string();
-    CHECK(error_of(g) == "scene.txt:7:1: mesh 'gem': cannot read mesh file '" + g.resolved_file +
-                             "': not a valid ply file");
+    CHECK(error_of(g) == "scene.txt:7:1: mesh 'gem': " + g.resolved_file +
+                             ":2:8: expected ascii, binary_little_endian or binary_big_endian, "
+                             "found 'nonsense'");
+    // The two files of issue 13: a header claiming 10^12 vertices (was std::bad_alloc) and a
+    // `nan` coordinate (was "1 faces name vertices the file does not have").
+    g.resolved_file = s.write("huge.off", "OFF\n1000000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n"
+                                          "3 0 1 2\n").string();
+    CHECK(error_of(g) == "scene.txt:7:1: mesh 'gem': " + g.resolved_file +
+                             ":2:1: the header announces 1000000000000 vertices and 1 face, more "
+                             "than the 27 bytes after it can hold");
+    g.resolved_file = s.write("nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n").string();
+    CHECK(error_of(g) == "scene.txt:7:1: mesh 'gem': " + g.resolved_file +
+                             ":4:3: the coordinate 'nan' is not finite");
     g.resolved_file = s.write("octahedron.off", octahedron).string();
     g.rotate_axis = dvec3(0.0);
     g.rotate_degrees = 30.0;

@@ -1,171 +1,58 @@
 #pragma once
 /// \file
-/// Reading OFF, OBJ, PLY and STL files with OpenMesh's readers. This header and the files it
-/// includes are the only ones in photon that include OpenMesh (link `photon::openmesh`).
+/// Reading OFF, OBJ, PLY (ASCII and binary) and STL (ASCII and binary) files into vertices and
+/// triangles: `read_mesh_file`. photon reads all four formats itself (mesh/read/), with the care
+/// its scene reader takes: a bad file is a `mesh_read_error` naming the file, the line and column
+/// in the text formats (the byte in binary ones), and what is wrong (a count the file does not
+/// hold, a non-number, a non-finite coordinate, an index out of range, a truncated file), and
+/// nothing is allocated that the file's own size does not justify (the file is read whole,
+/// and every count a header announces is checked against the bytes after it before anything is
+/// reserved). OpenMesh's readers, which photon used before, trust the file (each reader's header
+/// says how they fail); they stay in openmesh_io.hpp, the oracle the tests hold ours to: good files
+/// read to the same bits.
 ///
-/// The readers feed a small importer of our own rather than an OpenMesh mesh: a halfedge mesh
-/// refuses faces that would make it non-manifold and faces that repeat a vertex, and it does so
-/// silently once OpenMesh's log is off. Ours keeps every face as the file gives it, splits
-/// polygons into triangle fans (v0, vi, vi+1), as OpenMesh's TriMesh does (right for the convex
-/// polygons mesh files hold), and counts the faces with fewer than three distinct vertices.
-///
-/// Precision: OpenMesh 9's OFF, OBJ, PLY and STL readers parse coordinates into 32-bit floats
-/// (even a PLY `property double`), so a vertex comes back within 2^-24 of its magnitude of what
-/// the file says. Meshes that must be exact are built in memory (`indexed_mesh`).
+/// Conventions: polygons become triangle fans (v0, vi, vi+1) with repeated corners dropped (a face
+/// left with fewer than three counts in `dropped_faces`); counter-clockwise faces face outward, as
+/// the file gives them. Precision: coordinates are rounded to 32-bit floats as OpenMesh 9's
+/// readers rounded them (even a PLY `double`), so a vertex comes back within 2^-24 of its
+/// magnitude of what the file says. Meshes that must be exact are built in memory (`indexed_mesh`).
 #include <photon/mesh/indexed_mesh.hpp>
-
-#include <OpenMesh/Core/IO/IOManager.hh>
-#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
-#include <OpenMesh/Core/System/omstream.hh>
+#include <photon/mesh/read/error.hpp>
+#include <photon/mesh/read/obj.hpp>
+#include <photon/mesh/read/off.hpp>
+#include <photon/mesh/read/ply.hpp>
+#include <photon/mesh/read/stl.hpp>
 
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
-#include <stdexcept>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 namespace photon {
 
-/// A mesh file could not be read; `what()` says which and why (no position: the caller adds it).
-class mesh_read_error : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+/// The mesh formats photon reads.
+enum class mesh_format { off, obj, ply, stl };
 
-namespace detail {
-
-/// Receives what an OpenMesh reader reads: positions and faces, nothing else.
-class indexed_importer final : public OpenMesh::IO::BaseImporter {
-public:
-    explicit indexed_importer(indexed_mesh<double>& out) : out_(out) {}
-
-    OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3f& p) override {
-        return add_vertex(OpenMesh::Vec3d(p[0], p[1], p[2]));
+/// Reads a mesh file's bytes (`name` is how errors name the file) in the given format.
+/// Throws `mesh_read_error`; never crashes, hangs or over-allocates, whatever the bytes.
+[[nodiscard]] inline indexed_mesh<double> read_mesh(std::string_view bytes, mesh_format format,
+                                                    const std::string& name) {
+    indexed_mesh<double> out;
+    switch (format) {
+    case mesh_format::off: detail::read_off(bytes, name, out); break;
+    case mesh_format::obj: detail::read_obj(bytes, name, out); break;
+    case mesh_format::ply: detail::read_ply(bytes, name, out); break;
+    case mesh_format::stl: detail::read_stl(bytes, name, out); break;
     }
-    OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
-        out_.vertices.emplace_back(p[0], p[1], p[2]);
-        return OpenMesh::VertexHandle(static_cast<int>(out_.vertices.size() - 1));
-    }
-    OpenMesh::VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3d(0, 0, 0)); }
-    void set_point(OpenMesh::VertexHandle v, const OpenMesh::Vec3f& p) override {
-        if (valid(v)) out_.vertices[static_cast<std::size_t>(v.idx())] = dvec3(p[0], p[1], p[2]);
-    }
-
-    OpenMesh::FaceHandle add_face(const VHandles& face) override {
-        ++faces_;
-        for (const auto v : face)
-            if (!valid(v)) {
-                ++invalid_faces_;
-                return OpenMesh::FaceHandle();
-            }
-        // Drop repeated vertices that follow each other (cyclically), then fan.
-        indices_.clear();
-        for (const auto v : face) {
-            const auto i = static_cast<std::uint32_t>(v.idx());
-            if (indices_.empty() || indices_.back() != i) indices_.push_back(i);
-        }
-        while (indices_.size() > 1 && indices_.back() == indices_.front()) indices_.pop_back();
-        if (indices_.size() < 3) {
-            ++out_.dropped_faces;
-            return OpenMesh::FaceHandle();
-        }
-        for (std::size_t k = 1; k + 1 < indices_.size(); ++k)
-            out_.triangles.push_back({indices_[0], indices_[k], indices_[k + 1]});
-        return OpenMesh::FaceHandle(static_cast<int>(faces_ - 1));
-    }
-
-    /// Faces naming a vertex the file does not have.
-    [[nodiscard]] std::size_t invalid_faces() const noexcept { return invalid_faces_; }
-
-    // Everything else the readers may hand over (normals, colours, texture coordinates, the
-    // halfedge structure of .om files) is not needed for intersection: ignored.
-    OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override {
-        return OpenMesh::HalfedgeHandle();
-    }
-    OpenMesh::FaceHandle add_face(OpenMesh::HalfedgeHandle) override {
-        return OpenMesh::FaceHandle();
-    }
-    void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
-                            const std::vector<OpenMesh::Vec2f>&) override {}
-    void add_face_texcoords(OpenMesh::FaceHandle, OpenMesh::VertexHandle,
-                            const std::vector<OpenMesh::Vec3f>&) override {}
-    void set_face_texindex(OpenMesh::FaceHandle, int) override {}
-    void set_halfedge(OpenMesh::VertexHandle, OpenMesh::HalfedgeHandle) override {}
-    void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-    void set_normal(OpenMesh::VertexHandle, const OpenMesh::Vec3d&) override {}
-    void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3uc&) override {}
-    void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4uc&) override {}
-    void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-    void set_color(OpenMesh::VertexHandle, const OpenMesh::Vec4f&) override {}
-    void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec2f&) override {}
-    void set_status(OpenMesh::VertexHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-    void set_next(OpenMesh::HalfedgeHandle, OpenMesh::HalfedgeHandle) override {}
-    void set_face(OpenMesh::HalfedgeHandle, OpenMesh::FaceHandle) override {}
-    void request_face_texcoords2D() override {}
-    void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec2f&) override {}
-    void set_texcoord(OpenMesh::VertexHandle, const OpenMesh::Vec3f&) override {}
-    void set_texcoord(OpenMesh::HalfedgeHandle, const OpenMesh::Vec3f&) override {}
-    void set_status(OpenMesh::HalfedgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-    void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3uc&) override {}
-    void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4uc&) override {}
-    void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3f&) override {}
-    void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4f&) override {}
-    void set_status(OpenMesh::EdgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-    void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
-    void set_normal(OpenMesh::FaceHandle, const OpenMesh::Vec3d&) override {}
-    void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3uc&) override {}
-    void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4uc&) override {}
-    void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec3f&) override {}
-    void set_color(OpenMesh::FaceHandle, const OpenMesh::Vec4f&) override {}
-    void set_status(OpenMesh::FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-    void add_texture_information(int, std::string) override {}
-
-    void reserve(unsigned int vertices, unsigned int, unsigned int faces) override {
-        out_.vertices.reserve(vertices);
-        out_.triangles.reserve(faces);
-    }
-    std::size_t n_vertices() const override { return out_.vertices.size(); }
-    std::size_t n_faces() const override { return faces_; }
-    std::size_t n_edges() const override { return 0; }
-
-private:
-    bool valid(OpenMesh::VertexHandle v) const noexcept {
-        return v.idx() >= 0 && static_cast<std::size_t>(v.idx()) < out_.vertices.size();
-    }
-
-    indexed_mesh<double>& out_;
-    std::vector<std::uint32_t> indices_;
-    std::size_t faces_ = 0;
-    std::size_t invalid_faces_ = 0;
-};
-
-/// Mutes OpenMesh's three log streams for its lifetime, then restores their state.
-class mute_openmesh {
-public:
-    mute_openmesh() noexcept
-        : log_(omlog().is_enabled()), out_(omout().is_enabled()), err_(omerr().is_enabled()) {
-        omlog().disable();
-        omout().disable();
-        omerr().disable();
-    }
-    ~mute_openmesh() {
-        if (log_) omlog().enable();
-        if (out_) omout().enable();
-        if (err_) omerr().enable();
-    }
-    mute_openmesh(const mute_openmesh&) = delete;
-    mute_openmesh& operator=(const mute_openmesh&) = delete;
-
-private:
-    bool log_, out_, err_;
-};
-
-} // namespace detail
+    return out;
+}
 
 /// Reads an OFF, OBJ, PLY or STL file (chosen by its extension, any case) into vertices and
 /// triangles. Throws `mesh_read_error` when the file is missing, of another format, unreadable,
-/// or names vertices it lacks. OpenMesh's log and error streams are muted while it reads (and
-/// restored after): what goes wrong comes back in the exception.
+/// or bad (the error says where and why).
 [[nodiscard]] inline indexed_mesh<double> read_mesh_file(const std::filesystem::path& path) {
     const std::string name = path.string();
     std::error_code ec;
@@ -175,21 +62,27 @@ private:
         throw mesh_read_error("cannot open mesh file '" + name + "': not a regular file");
     std::string ext = path.extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl")
+    mesh_format format{};
+    if (ext == ".off") format = mesh_format::off;
+    else if (ext == ".obj") format = mesh_format::obj;
+    else if (ext == ".ply") format = mesh_format::ply;
+    else if (ext == ".stl") format = mesh_format::stl;
+    else
         throw mesh_read_error("cannot read mesh file '" + name + "': unknown format '" + ext +
                               "' (photon reads .off, .obj, .ply and .stl)");
-    const detail::mute_openmesh mute;
-    indexed_mesh<double> out;
-    detail::indexed_importer importer(out);
-    OpenMesh::IO::Options options;
-    if (!OpenMesh::IO::IOManager().read(name, importer, options))
-        throw mesh_read_error("cannot read mesh file '" + name + "': not a valid " +
-                              ext.substr(1) + " file");
-    if (importer.invalid_faces() > 0)
-        throw mesh_read_error("cannot read mesh file '" + name + "': " +
-                              std::to_string(importer.invalid_faces()) +
-                              " faces name vertices the file does not have");
-    return out;
+    // The whole file, in one allocation of its own size.
+    const std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(name.c_str(), "rb"),
+                                                              &std::fclose);
+    if (!f) throw mesh_read_error("cannot open mesh file '" + name + "': cannot be opened");
+    std::string bytes;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec) throw mesh_read_error("cannot read mesh file '" + name + "': " + ec.message());
+    bytes.resize(static_cast<std::size_t>(size));
+    const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), f.get());
+    if (got != bytes.size() || std::ferror(f.get()))
+        throw mesh_read_error("cannot read mesh file '" + name + "': read " + std::to_string(got) +
+                              " of its " + std::to_string(bytes.size()) + " bytes");
+    return read_mesh(bytes, format, name);
 }
 
 } // namespace photon
