@@ -27,8 +27,10 @@ public:
     ply_binary_cursor(std::string_view bytes, std::size_t at, byte_order order, std::string file)
         : bytes_(bytes), pos_(at), order_(order), file_(std::move(file)) {}
 
-    /// A value of type t as a double (exact for every PLY type); `what` names it if the file ends.
-    double value(ply_type t, const std::string& what) {
+    /// A value of type t as a double (exact for every PLY type); `what()` names it if the file
+    /// ends (called only then: no message is built for a good file).
+    template <class What>
+    double value(ply_type t, const What& what) {
         need(ply_size(t), what);
         const char* p = bytes_.data() + pos_;
         pos_ += ply_size(t);
@@ -45,9 +47,10 @@ public:
         return 0.0;
     }
     /// Throws unless `n` more bytes are there.
-    void need(std::uint64_t n, const std::string& what) const {
+    template <class What>
+    void need(std::uint64_t n, const What& what) const {
         if (n > bytes_.size() - pos_)
-            throw mesh_read_error({file_, 0, 0}, "the file ends in " + what + " (byte " +
+            throw mesh_read_error({file_, 0, 0}, "the file ends in " + what() + " (byte " +
                                                      std::to_string(pos_) + " of " +
                                                      std::to_string(bytes_.size()) +
                                                      "): truncated");
@@ -93,13 +96,15 @@ inline void read_ply(std::string_view bytes, const std::string& file, indexed_me
         if (indices < 0) indices = ply_find(e, "vertex_index");
         if (is_face) out.triangles.reserve(out.triangles.size() + e.count);
         for (std::uint64_t i = 0; i < e.count; ++i) {
-            const std::string what = e.name + " " + std::to_string(i + 1) + " of " +
-                                     std::to_string(e.count);
+            // Names the instance, for messages only (built when one is thrown).
+            const auto what = [&] {
+                return e.name + " " + std::to_string(i + 1) + " of " + std::to_string(e.count);
+            };
             // An error at the value last read: its line and column, or its byte.
             const auto fail = [&](const std::string& message, std::size_t size) {
-                if (ascii) text.fail(last, what + ": " + message);
+                if (ascii) text.fail(last, what() + ": " + message);
                 throw mesh_read_error({file, 0, 0},
-                                      what + " (byte " + std::to_string(binary.position() - size) +
+                                      what() + " (byte " + std::to_string(binary.position() - size) +
                                           "): " + message);
             };
             if (ascii && !text.next_line())
@@ -118,16 +123,22 @@ inline void read_ply(std::string_view bytes, const std::string& file, indexed_me
                                  : int(k) == xyz[2] ? 2
                                                     : -1;
                 const bool corner_list = is_face && int(k) == indices;
-                // One value (a scalar, or a list's length or item) as a double, checked for kind.
-                const auto read = [&](ply_type t, const std::string& role) -> double {
+                // One value (a scalar, or a list's length or item j) as a double, checked for
+                // its kind; `item` < 0: the scalar, -1... see role().
+                const auto read = [&](ply_type t, std::int64_t item) -> double {
                     if (!ascii) return binary.value(t, what);
+                    const auto role = [&]() -> std::string {
+                        if (!prop.list) return "property '" + prop.name + "'";
+                        if (item < 0) return "the length of list '" + prop.name + "'";
+                        return "item " + std::to_string(item + 1) + " of list '" + prop.name + "'";
+                    };
                     last = text.token();
                     if (last.text.empty())
-                        text.fail(last, "expected " + role + " of " + what +
+                        text.fail(last, "expected " + role() + " of " + what() +
                                             ", found the end of the line");
                     if (ply_integer(t)) {
                         const auto v = parse_integer(last.text);
-                        if (!v) text.fail(last, "expected an integer (" + role + " of " + what +
+                        if (!v) text.fail(last, "expected an integer (" + role() + " of " + what() +
                                                     "), found " + quoted(last.text));
                         return static_cast<double>(*v);
                     }
@@ -136,12 +147,12 @@ inline void read_ply(std::string_view bytes, const std::string& file, indexed_me
                                                                ? coordinate_rounding::to_float
                                                                : coordinate_rounding::through_double);
                     const auto v = parse_double(last.text);
-                    if (!v) text.fail(last, "expected a number (" + role + " of " + what +
+                    if (!v) text.fail(last, "expected a number (" + role() + " of " + what() +
                                                 "), found " + quoted(last.text));
                     return *v;
                 };
                 if (!prop.list) {
-                    const double v = read(prop.type, "property '" + prop.name + "'");
+                    const double v = read(prop.type, -1);
                     if (axis >= 0) {
                         const float c = ply_coordinate(v, prop.type);
                         if (!std::isfinite(c))
@@ -151,14 +162,13 @@ inline void read_ply(std::string_view bytes, const std::string& file, indexed_me
                     }
                     continue;
                 }
-                const double n = read(prop.count, "the length of list '" + prop.name + "'");
+                const double n = read(prop.count, -1);
                 if (n < 0)
                     fail("list '" + prop.name + "' has a negative length", ply_size(prop.count));
                 const auto length = static_cast<std::uint64_t>(n);
                 if (!ascii) binary.need(length * ply_size(prop.type), what);
                 for (std::uint64_t j = 0; j < length; ++j) {
-                    const double v = read(prop.type, "item " + std::to_string(j + 1) + " of list '" +
-                                                         prop.name + "'");
+                    const double v = read(prop.type, static_cast<std::int64_t>(j));
                     if (!corner_list) continue;
                     if (v < 0 || v >= static_cast<double>(vertex_count))
                         fail("vertex index " + std::to_string(static_cast<std::int64_t>(v)) +
@@ -172,7 +182,7 @@ inline void read_ply(std::string_view bytes, const std::string& file, indexed_me
             }
             if (ascii && !text.line_done()) {
                 const mesh_token extra = text.token();
-                text.fail(extra, "expected the end of " + what + "'s line (" +
+                text.fail(extra, "expected the end of " + what() + "'s line (" +
                                      std::to_string(e.properties.size()) +
                                      " properties), found " + quoted(extra.text));
             }

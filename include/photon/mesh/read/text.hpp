@@ -15,6 +15,7 @@
 /// is; "nan" and "inf" parse, and are refused as non-finite coordinates.
 #include <photon/mesh/read/error.hpp>
 
+#include <algorithm>
 #include <cfloat>
 #include <charconv>
 #include <cmath>
@@ -149,11 +150,18 @@ private:
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (end != s.data() + s.size() || s.empty()) return std::nullopt;
     if (ec == std::errc::result_out_of_range) {
-        // from_chars leaves v alone out of range: tell overflow (a digit before any exponent
-        // other than 0) from underflow by the exponent's sign.
-        const auto e = s.find_first_of("eE");
-        const bool tiny = e != std::string_view::npos && e + 1 < s.size() && s[e + 1] == '-';
+        // from_chars leaves v alone out of range: underflow (to 0) if the exponent is negative,
+        // or, without one, if the first non-zero digit comes after the point; overflow otherwise.
         const bool negative = s[0] == '-';
+        const auto e = s.find_first_of("eE");
+        bool tiny = false;
+        if (e != std::string_view::npos) {
+            tiny = e + 1 < s.size() && s[e + 1] == '-';
+        } else {
+            const auto point = s.find('.');
+            const auto digit = s.find_first_of("123456789");
+            tiny = point != std::string_view::npos && digit != std::string_view::npos && digit > point;
+        }
         v = tiny ? (negative ? -0.0 : 0.0)
                  : (negative ? -std::numeric_limits<double>::infinity()
                              : std::numeric_limits<double>::infinity());
