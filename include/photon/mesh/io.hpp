@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <new>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -77,7 +78,12 @@ enum class mesh_format { off, obj, ply, stl };
     std::string bytes;
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) throw mesh_read_error("cannot read mesh file '" + name + "': " + ec.message());
-    bytes.resize(static_cast<std::size_t>(size));
+    try {
+        bytes.resize(static_cast<std::size_t>(size));
+    } catch (const std::bad_alloc&) {
+        throw mesh_read_error("cannot read mesh file '" + name + "': its " + std::to_string(size) +
+                              " bytes do not fit in memory");
+    }
     const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), f.get());
     if (got != bytes.size() || std::ferror(f.get()))
         throw mesh_read_error("cannot read mesh file '" + name + "': read " + std::to_string(got) +

@@ -94,7 +94,6 @@ inline void read_ply(std::string_view bytes, const std::string& file, indexed_me
         const int xyz[3] = {ply_find(e, "x"), ply_find(e, "y"), ply_find(e, "z")};
         int indices = ply_find(e, "vertex_indices");
         if (indices < 0) indices = ply_find(e, "vertex_index");
-        if (is_face) out.triangles.reserve(out.triangles.size() + e.count);
         for (std::uint64_t i = 0; i < e.count; ++i) {
             // Names the instance, for messages only (built when one is thrown).
             const auto what = [&] {

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// The STL reader (ASCII and binary). photon reads STL itself rather than with OpenMesh's reader:
-/// its ASCII reader takes any line containing "outer" as a triangle and ignores numbers that do
-/// not parse (a `nan` or a word reads as the previous value), so a broken file loads as a wrong
-/// mesh; its binary reader loops on the header's triangle count whatever the file holds.
+/// its ASCII reader takes any line containing "outer" as a triangle and the three lines after it
+/// as corners whatever their first word, and ignores numbers that do not parse (a word reads as
+/// 0 or a stale value), so a broken file loads as a wrong mesh; and a truncated binary file is
+/// read as ASCII (it picks binary only when the size matches) and comes back empty, unexplained.
 ///
 /// Which kind, as OpenMesh decides: binary when the file is exactly 84 + 50 n bytes, n the count
 /// at bytes 80-83 (little-endian); otherwise ASCII if its first word is `solid`; otherwise an
