@@ -20,6 +20,12 @@ std::atomic<bool> tracking{false};
 std::atomic<std::size_t> largest{0};
 } // namespace
 
+// GCC 12 sees std::free on what `operator new` returned and warns of a mismatch; both are
+// replaced here, by malloc and free, so the pair matches (and ASan sees malloc and free).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t n) {
     if (tracking.load(std::memory_order_relaxed)) {
         std::size_t seen = largest.load(std::memory_order_relaxed);
@@ -31,6 +37,9 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace {
 

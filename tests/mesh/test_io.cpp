@@ -193,20 +193,25 @@ TEST_CASE("good files read to the same bits as with OpenMesh's readers", "[mesh]
     obj += "vt 0 0\nvn 0 0 1\nf 4 5 6 7\nf 1 2 1 3\nf 1 1 2\n";
     write_text(dir / "mixed.obj", obj);
     // PLY ASCII: extra properties and elements, double and int coordinates, other list types.
-    write_text(dir / "extra.ply",
-               "ply\nformat ascii 1.0\ncomment made by hand\nobj_info nothing\n"
-               "element vertex 8\nproperty double x\nproperty float nx\nproperty double y\n"
-               "property double z\nproperty uchar red\nelement face 3\n"
-               "property list ushort uint vertex_indices\nproperty int flags\n"
-               "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n" +
-                   [&] {
-                       std::string out;
-                       std::istringstream lines(v8);
-                       for (std::string x, y, z; lines >> x >> y >> z;)
-                           out += x + " 0.5 " + y + " " + z + " 200\n";
-                       return out;
-                   }() +
-                   "3 0 1 2 7\n4 2 3 4 5 0\n3 5 6 7 1\n0 1\n");
+    const std::string extra_ply =
+        "ply\nformat ascii 1.0\ncomment made by hand\nobj_info nothing\n"
+        "element vertex 8\nproperty double x\nproperty float nx\nproperty double y\n"
+        "property double z\nproperty uchar red\nelement face 3\n"
+        "property list uchar int vertex_indices\nproperty int flags\n"
+        "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n" +
+        [&] {
+            std::string out;
+            std::istringstream lines(v8);
+            for (std::string x, y, z; lines >> x >> y >> z;)
+                out += x + " 0.5 " + y + " " + z + " 200\n";
+            return out;
+        }() +
+        "3 0 1 2 7\n4 2 3 4 5 0\n3 5 6 7 1\n0 1\n";
+    write_text(dir / "extra.ply", extra_ply);
+    // OpenMesh reads no list of type ushort uint: the same file with one, held to the file above.
+    std::string ushort_ply = extra_ply;
+    ushort_ply.replace(ushort_ply.find("list uchar int"), 14, "list ushort uint");
+    write_text(dir / "ushort.ply", ushort_ply);
     write_text(dir / "ints.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty int x\n"
                                  "property short y\nproperty uchar z\nelement face 1\n"
                                  "property list uchar int vertex_index\nend_header\n"
@@ -220,6 +225,12 @@ TEST_CASE("good files read to the same bits as with OpenMesh's readers", "[mesh]
     for (const char* f : {"plain.off", "colour.off", "normals.off", "repeats.off", "crlf.off",
                           "extra.ply", "ints.ply"})
         check_same_as_openmesh(dir / f);
+    {
+        const auto ours = read_mesh_file(dir / "ushort.ply");
+        const auto theirs = read_mesh_file_with_openmesh(dir / "extra.ply");
+        CHECK(ours.vertices == theirs.vertices);
+        CHECK(ours.triangles == theirs.triangles);
+    }
     // OpenMesh's OBJ and STL readers drop a face with repeated corners before photon's importer
     // saw it: the same triangles, and ours counts the face it dropped.
     check_same_as_openmesh(dir / "mixed.obj", false);
