@@ -1,45 +1,14 @@
 // Bad mesh files, each kind in each format (OFF, OBJ, PLY ASCII and binary, STL ASCII and binary):
 // a mesh_read_error with the exact message, FILE:LINE:COLUMN where the format has lines (the byte
-// where it has not), and no allocation the file's own size cannot justify.
+// where it has not), and a header's counts refused before anything is sized by them.
 #include "support.hpp"
 
-#include <atomic>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <new>
 #include <unistd.h>
 
 using namespace photon;
-
-// The largest single allocation while `tracking` is on: replaces the global operator new for this
-// test program (a plain malloc underneath, as the default one; ASan still sees every block).
-namespace {
-std::atomic<bool> tracking{false};
-std::atomic<std::size_t> largest{0};
-} // namespace
-
-// GCC 12 sees std::free on what `operator new` returned and warns of a mismatch; both are
-// replaced here, by malloc and free, so the pair matches (and ASan sees malloc and free).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t n) {
-    if (tracking.load(std::memory_order_relaxed)) {
-        std::size_t seen = largest.load(std::memory_order_relaxed);
-        while (n > seen && !largest.compare_exchange_weak(seen, n)) {
-        }
-    }
-    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace {
 
@@ -321,25 +290,34 @@ TEST_CASE("bad STL files: the message names the file, the line (or byte) and the
 }
 
 TEST_CASE("a header's counts are checked before anything is reserved", "[mesh][io][bad]") {
-    // The largest single allocation while reading a file whose header claims 10^12 vertices (OFF,
-    // PLY) or 2^32 - 1 triangles (binary STL) must be justified by the file's size: at most a
-    // small multiple of it (the whole file is read into one buffer; a path or a message may
-    // take a few hundred bytes more). OpenMesh's readers reserve what the header says.
+    // Headers that claim 10^12 vertices (OFF, ASCII and binary PLY) or 2^32 - 1 triangles
+    // (binary STL) in files of a few dozen bytes: refused at the header, before a vector is sized
+    // by the claim (OpenMesh's readers reserve it: std::bad_alloc). The fuzz target holds every
+    // input to -malloc_limit_mb=256 (tests/fuzz/run), and the seeds include these files; a
+    // replaced operator new to measure the largest allocation here would fight ASan's.
     const scratch s;
-    const std::vector<std::pair<std::string, std::string>> files = {
-        {"huge.off", "OFF\n1000000000000 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
-        {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\n"
-                     "property float x\nproperty float y\nproperty float z\nend_header\n" +
-                         std::string(36, '\0')},
-        {"huge.stl", std::string(80, '\0') + bytes_of(0xffffffffu) + std::string(50, '\0')}};
-    for (const auto& [name, bytes] : files) {
-        const auto p = s.write(name, bytes);
-        largest = 0;
-        tracking = true;
-        const std::string message = error_of(p);
-        tracking = false;
-        INFO(name << ": " << message << "; largest allocation " << largest.load() << " bytes");
-        CHECK(message != "no error");
-        CHECK(largest.load() <= 4 * bytes.size() + 1024);
+    struct bad_file {
+        std::string name, bytes, message;
+    };
+    const std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\n"
+                            "property float x\nproperty float y\nproperty float z\nend_header\n";
+    const std::vector<bad_file> files = {
+        {"huge.off", "OFF\n1000000000000 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+         ":2:1: the header announces 1000000000000 vertices and 1000000000000 faces, more than the "
+         "27 bytes after it can hold"},
+        {"huge.ply", ply + std::string(36, '\0'),
+         ":3:1: the header announces 1000000000000 vertex elements, more than the 36 bytes after "
+         "it can hold"},
+        {"huge-ascii.ply", "ply\nformat ascii 1.0\nelement face 1000000000000\n"
+                           "property list uchar int vertex_indices\nend_header\n3 0 1 2\n",
+         ":3:1: the header announces 1000000000000 face elements, more than the 8 bytes after it "
+         "can hold"},
+        {"huge.stl", std::string(80, '\0') + bytes_of(0xffffffffu) + std::string(50, '\0'),
+         ": a binary STL file whose header announces 4294967295 triangles (84 + 50 * 4294967295 = "
+         "214748364834 bytes), but the file has 134 bytes (truncated, or not an STL file)"}};
+    for (const auto& f : files) {
+        const auto p = s.write(f.name, f.bytes);
+        INFO(f.name);
+        CHECK(error_of(p) == p.string() + f.message);
     }
 }

@@ -15,6 +15,7 @@
 #include <photon/mesh/read/faces.hpp>
 #include <photon/mesh/read/text.hpp>
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,7 +34,8 @@ inline void read_obj(std::string_view text, const std::string& file, indexed_mes
     if (total > UINT32_MAX)
         throw mesh_read_error({file, 0, 0}, "more than 2^32 - 1 vertices");
     const std::size_t base = out.vertices.size();
-    out.vertices.reserve(base + total); // one per `v` line: the file's own size justifies it
+    // One per `v` line, at most one per 8 bytes ("v 0 0 0\n"): what the file's size justifies.
+    out.vertices.reserve(base + std::min<std::uint64_t>(total, text.size() / 8 + 1));
 
     mesh_text_reader in(text, file, '#');
     face_builder builder(out);
