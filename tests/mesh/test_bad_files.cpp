@@ -99,6 +99,27 @@ TEST_CASE("bad OFF files: the message names the file, the line and column, and t
                               "supported");
 }
 
+TEST_CASE("a mesh_read_error carries the file, line and column", "[mesh][io][bad]") {
+    const scratch s;
+    const auto p = s.write("nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+    try {
+        (void)read_mesh_file(p);
+        FAIL("no error");
+    } catch (const mesh_read_error& e) {
+        CHECK(e.file() == p.string());
+        CHECK(e.line() == 4);
+        CHECK(e.column() == 3);
+    }
+    const auto b = s.write("short.stl", std::string(80, '\0') + bytes_of(3u));
+    try {
+        (void)read_mesh_file(b);
+        FAIL("no error");
+    } catch (const mesh_read_error& e) {
+        CHECK(e.file() == b.string());
+        CHECK(e.line() == 0); // binary: the message names the size instead
+    }
+}
+
 TEST_CASE("bad OBJ files: the message names the file, the line and column, and the fault",
           "[mesh][io][bad]") {
     const scratch s;

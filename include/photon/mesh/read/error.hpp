@@ -23,6 +23,12 @@ public:
 
     /// The file, line and column (all empty or 0 when the error has no place).
     [[nodiscard]] const text_position& where() const noexcept { return where_; }
+    /// The file's name as given (empty when the error has no place).
+    [[nodiscard]] const std::string& file() const noexcept { return where_.file; }
+    /// 1-based line, 0 in a binary file or for the file as a whole.
+    [[nodiscard]] int line() const noexcept { return where_.line; }
+    /// 1-based column (in bytes), 0 in a binary file or for the file as a whole.
+    [[nodiscard]] int column() const noexcept { return where_.column; }
 
 private:
     text_position where_;
