@@ -115,8 +115,10 @@ struct mistakes {
 /// (`caustic_events` or `roulette_events`); the other three live in the policies and scene.
 template <class Inner>
 struct mistaken_events {
-    Inner inner;
-    mistakes m;
+    Inner inner; ///< the spec rule
+    mistakes m;  ///< which mistakes to make
+
+    /// The spec rule's answer, with the event-level mistakes of `m` made.
 
     template <class Hit, class Rng, class Sink>
     [[nodiscard]] event_step at_event(const path_event<Hit>& e, Rng& rng, Sink& out) const {

@@ -23,7 +23,9 @@ namespace photon {
 /// The spec caustic rule over a refraction policy (kept by pointer: it must outlive this).
 template <refraction_policy Refraction>
 struct caustic_events {
-    const Refraction* refraction;
+    const Refraction* refraction; ///< the refraction convention at transmissive surfaces
+
+    /// Refract (mirror on TIR) through a transmissive surface; stick on an opaque one after >= 1 bounce.
 
     template <class Hit, class Rng, record_sink<photon_t> Sink>
     [[nodiscard]] event_step at_event(const path_event<Hit>& e, Rng&, Sink& out) const {
@@ -43,8 +45,10 @@ struct caustic_events {
 /// pointer: they must outlive this).
 template <class Directions, flux_policy Flux>
 struct roulette_events {
-    const Directions* directions;
-    const Flux* flux;
+    const Directions* directions; ///< draws the diffuse bounce's direction
+    const Flux* flux;             ///< the power after a diffuse or mirror bounce
+
+    /// Russian roulette on Kd and Ks: diffuse bounce, mirror bounce, or stick.
 
     template <class Hit, uniform_random_source Rng, record_sink<photon_t> Sink>
     [[nodiscard]] event_step at_event(const path_event<Hit>& e, Rng& rng, Sink& out) const {

@@ -7,7 +7,8 @@
 /// its event number `max_bounce + 1` (`path_end::bounce_limit`): events 0..max_bounce happen.
 /// On a scatter the photon restarts off the surface (`spawn_origin`, above the hit point's
 /// rounding) in the policy's direction with the policy's power. On return the photon is as the
-/// last event left it (stuck where the spec rule stuck it).
+/// last event left it (stuck where the spec rule stuck it). `path_state::distance` adds up the
+/// hits' ray parameters t: the photon's direction is a unit vector, so t is a length.
 #include <photon/core/photon.hpp>
 #include <photon/scene/hit.hpp>
 #include <photon/scene/traceable_scene.hpp>
