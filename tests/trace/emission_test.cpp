@@ -2,8 +2,8 @@
 // records, their order, their bits and the counts are those of a by-hand replay of each photon's
 // own stream (the first N records by index), for any thread count and batch size; the give-up
 // bounds and the photon-count rule; stream ids that keep the old keys. No test looks at a clock.
-#include <photon/scene/build.hpp>
-#include <photon/scene/parser.hpp>
+#include "airball.hpp"
+
 #include <photon/trace/tracer.hpp>
 
 #include <catch2/catch.hpp>
@@ -21,18 +21,8 @@ using scene_t = photon::scene<photon::sphere, photon::plane>;
 
 namespace {
 
-const scene_t& airball() {
-    static const scene_t s =
-        photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/airball.txt"));
-    return s;
-}
-
-/// Airball with a second light: each light owns its streams.
-scene_t airball_two_lights() {
-    scene_t s = airball();
-    s.add_light({"topleft", {2, 4.5, 0}, {0.5, 0.5, 0.5}});
-    return s;
-}
+using photon::test::airball;
+using photon::test::airball_two_lights;
 
 /// A multi-record policy: the roulette rule, but a copy of the photon (stuck at the hit, power on
 /// arrival) is recorded at every event before the rule decides: 1 to max_bounce + 2 records a path.

@@ -1,8 +1,8 @@
 // Keyed runs give the same photons (same photons, same order, same bits) and the same counts for
 // any thread count and any batch size, under both bundles; the spec bundle on one thread keeps the
 // single srand(seed) sequence. No test here looks at a clock.
-#include <photon/scene/build.hpp>
-#include <photon/scene/parser.hpp>
+#include "airball.hpp"
+
 #include <photon/trace/tracer.hpp>
 
 #include <catch2/catch.hpp>
@@ -17,18 +17,8 @@ using scene_t = photon::scene<photon::sphere, photon::plane>;
 
 namespace {
 
-const scene_t& airball() {
-    static const scene_t s =
-        photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/airball.txt"));
-    return s;
-}
-
-/// Airball with a second, dimmer light on the left: each light owns its streams.
-scene_t airball_two_lights() {
-    scene_t s = airball();
-    s.add_light({"topleft", {2, 4.5, 0}, {0.5, 0.5, 0.5}});
-    return s;
-}
+using photon::test::airball;
+using photon::test::airball_two_lights;
 
 bool same_bits(const dvec3& a, const dvec3& b) {
     for (int k = 0; k < 3; ++k)
