@@ -48,6 +48,24 @@ if(PHOTON_WITH_OPENMESH)
   endif()
 endif()
 
+# ---- the Embree backend (photon::embree, photon/mesh/embree_mesh.hpp): only where Embree 3 is ------
+# Never required: without it (or with -DCMAKE_DISABLE_FIND_PACKAGE_embree=ON) everything else builds.
+set(PHOTON_WITH_EMBREE OFF)
+if(PHOTON_WITH_OPENMESH)
+  find_package(embree 3 CONFIG)
+  if(embree_FOUND)
+    add_library(photon_embree INTERFACE)
+    add_library(photon::embree ALIAS photon_embree)
+    set_target_properties(photon_embree PROPERTIES EXPORT_NAME embree)
+    target_link_libraries(photon_embree INTERFACE photon_openmesh embree)
+    list(APPEND photon_install_targets photon_embree)
+    set(PHOTON_WITH_EMBREE ON)
+    message(STATUS "photon: Embree ${embree_VERSION} found, photon::embree is built")
+  else()
+    message(STATUS "photon: Embree 3 not found, photon::embree is not built")
+  endif()
+endif()
+
 install(TARGETS ${photon_install_targets} EXPORT photon-targets)
 install(EXPORT photon-targets NAMESPACE photon::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/photon)

@@ -16,6 +16,14 @@ if(PHOTON_WITH_OPENMESH)
          PATTERNS data/meshes/elephant.off data/meshes/pig.stl data/meshes/bunny00.off)
   endif()
   target_compile_definitions(mesh-bench PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_bench_meshes}")
+  # The Embree side of the table, where Embree 3 was found (photon::embree): one translation unit
+  # or its stand-in, so that mesh_bench.cpp itself never includes Embree.
+  if(PHOTON_WITH_EMBREE)
+    target_sources(mesh-bench PRIVATE mesh_bench_embree.cpp)
+    target_link_libraries(mesh-bench PRIVATE photon::embree)
+  else()
+    target_sources(mesh-bench PRIVATE mesh_bench_no_embree.cpp)
+  endif()
 endif()
 
 add_executable(photon-accuracy accuracy.cpp)

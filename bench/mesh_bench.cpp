@@ -1,7 +1,11 @@
-// mesh-bench: BVH build time and closest-hit rays per second on meshes of ~1k to ~75k
-// triangles, side by side with the brute-force loop over every triangle on the small ones.
-// One thread, double precision, the same rays for both, timed in thread CPU time. Usage: mesh-bench [MESHES_DIR]
+// mesh-bench: BVH build time and closest-hit rays per second on meshes of ~1k to ~82k
+// triangles, side by side with Embree 3 (where photon::embree is built: float, rtcIntersect1,
+// interleaved with photon's passes in this process) and with the brute-force loop over every
+// triangle on the small ones. One thread, photon in double precision, the same rays for all,
+// timed in thread CPU time. Usage: mesh-bench [MESHES_DIR]
 // (libcgal-demo's data/meshes; its meshes are skipped, with a note, when absent).
+#include "mesh_bench_side.hpp"
+
 #include <photon/mesh/mesh.hpp>
 
 #include <algorithm>
@@ -66,6 +70,23 @@ double rays_per_second(const std::vector<photon::ray_t>& rays, Query&& query, st
     return double(rays.size()) / seconds_since(start);
 }
 
+// photon's BVH over a batch, in the form the other side answers (t, or -1 for a miss).
+void cast_photon(const photon::mesh& m, const std::vector<photon::ray_t>& rays, std::vector<double>& t) {
+    t.resize(rays.size());
+    const double inf = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const auto h = m.closest_hit(rays[i], 0.0, inf);
+        t[i] = h ? h->t : -1.0;
+    }
+}
+
+template <class Cast>
+double timed(Cast&& cast) {
+    const auto start = clock_type::now();
+    cast();
+    return seconds_since(start);
+}
+
 void run(const std::string& name, const photon::indexed_mesh<double>& input) {
     // Build: the median of 5 (includes the degenerate-face check, closedness and the BVH).
     std::vector<double> builds;
@@ -77,10 +98,36 @@ void run(const std::string& name, const photon::indexed_mesh<double>& input) {
     }
     std::sort(builds.begin(), builds.end());
     const auto rays = make_rays(m, 1'000'000, 42);
-    std::size_t hits = 0;
     const double inf = std::numeric_limits<double>::infinity();
-    const double bvh = rays_per_second(
-        rays, [&](const photon::ray_t& r) { return m.closest_hit(r, 0.0, inf); }, hits);
+
+    // photon and the other side (Embree) interleaved, 3 passes each over all rays: the load of
+    // the shared machine falls on both alike; the median pass counts.
+    const auto other = bench::make_embree_side(m);
+    std::vector<double> t_photon, t_other, photon_s, other_s;
+    for (int pass = 0; pass < 3; ++pass) {
+        photon_s.push_back(timed([&] { cast_photon(m, rays, t_photon); }));
+        if (other) other_s.push_back(timed([&] { other->cast(rays, t_other); }));
+    }
+    std::sort(photon_s.begin(), photon_s.end());
+    std::sort(other_s.begin(), other_s.end());
+    const double bvh = double(rays.size()) / photon_s[1];
+    const std::size_t hits = static_cast<std::size_t>(
+        std::count_if(t_photon.begin(), t_photon.end(), [](double t) { return t >= 0.0; }));
+    char side[96] = "-";
+    if (other) {
+        // Agreement: rays both hit or both miss, and the median relative difference of t.
+        std::size_t agree = 0;
+        std::vector<double> dt;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            agree += (t_photon[i] >= 0.0) == (t_other[i] >= 0.0);
+            if (t_photon[i] >= 0.0 && t_other[i] >= 0.0)
+                dt.push_back(std::fabs(t_other[i] - t_photon[i]) / t_photon[i]);
+        }
+        std::sort(dt.begin(), dt.end());
+        const double rate = double(rays.size()) / other_s[1];
+        std::snprintf(side, sizeof side, "%.3g | %.2f | %.4f%% | %.1e", rate, bvh / rate,
+                      100.0 * double(agree) / double(rays.size()), dt.empty() ? 0.0 : dt[dt.size() / 2]);
+    }
     char brute[64] = "-";
     if (m.size() <= 6000) {
         // Fewer rays: the loop costs ~10-20 ns per triangle. The hit counts of both over these
@@ -95,22 +142,24 @@ void run(const std::string& name, const photon::indexed_mesh<double>& input) {
         std::snprintf(brute, sizeof brute, "%.3g (x%.0f)%s", rate, bvh / rate,
                       brute_hits == bvh_hits ? "" : " HIT COUNTS DIFFER");
     }
-    std::printf("| %-22s | %7zu | %5d | %8.2f | %10.3g | %5.1f%% | %-16s |\n", name.c_str(), m.size(),
-                m.tree().depth(), builds[2] * 1e3, bvh, 100.0 * double(hits) / double(rays.size()),
+    std::printf("| %-14s | %7zu | %5d | %8.2f | %10.3g | %5.1f%% | %s | %-16s |\n", name.c_str(), m.size(),
+                m.tree().depth(), builds[2] * 1e3, bvh, 100.0 * double(hits) / double(rays.size()), side,
                 brute);
+    std::fflush(stdout);
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
     const std::filesystem::path dir = argc > 1 ? argv[1] : PHOTON_CGAL_MESHES_DIR;
-    std::printf("| mesh                   | triangles | depth | build ms | BVH rays/s | hits   | brute force rays/s (BVH speed-up) |\n");
-    std::printf("|---|---:|---:|---:|---:|---:|---|\n");
+    std::printf("| mesh | triangles | depth | build ms | BVH rays/s | hits | Embree rays/s | BVH / Embree | "
+                "same hit/miss | median t difference | brute force rays/s (BVH speed-up) |\n");
+    std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
     const auto generated = [](int s) { return photon::make_icosphere<double>(s); };
     run("icosphere 3", generated(3));
     for (const char* file : {"elephant.off", "pig.stl", "bunny00.off"}) {
         if (!std::filesystem::exists(dir / file)) {
-            std::printf("| %-22s | (absent: install libcgal-demo, or pass its data/meshes) |\n", file);
+            std::printf("| %-14s | (absent: install libcgal-demo, or pass its data/meshes) |\n", file);
             continue;
         }
         run(file, photon::read_mesh_file(dir / file));

@@ -23,3 +23,10 @@ target_compile_definitions(test_mesh PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_cg
 if(PHOTON_SANITIZE)
   target_compile_options(test_mesh PRIVATE -Wno-maybe-uninitialized)
 endif()
+
+# The Embree backend's tests, where Embree 3 was found (its own executable: test_mesh never
+# includes Embree). CGAL's exact kernel is the oracle here too.
+if(PHOTON_WITH_EMBREE)
+  photon_add_test(test_mesh_embree test_embree.cpp LIBS photon::embree CGAL::CGAL)
+  target_compile_definitions(test_mesh_embree PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_cgal_meshes}")
+endif()

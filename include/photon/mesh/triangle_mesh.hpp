@@ -111,6 +111,12 @@ public:
         return make_hit(best, best_index);
     }
 
+    /// The hit on `triangles()[index]` at h (what `closest_hit` returns for it): for other
+    /// backends (photon/mesh/embree_mesh.hpp) that find the triangle themselves.
+    [[nodiscard]] mesh_hit<T> hit_on(std::uint32_t index, const triangle_hit<T>& h) const noexcept {
+        return *make_hit(h, index);
+    }
+
     /// Number of triangles kept.
     [[nodiscard]] std::size_t size() const noexcept { return data_->triangles.size(); }
     /// The kept triangles (in BVH leaf order) and their unit normals.

@@ -1,0 +1,4 @@
+// mesh-bench without Embree (CMake did not find Embree 3): no second column.
+#include "mesh_bench_side.hpp"
+
+std::unique_ptr<bench::mesh_side> bench::make_embree_side(const photon::mesh&) { return nullptr; }

@@ -1,0 +1,28 @@
+#pragma once
+// mesh-bench's second column: another backend casting the same rays over the same triangles
+// (Embree where photon::embree is built, nothing otherwise), behind a batch call so that the
+// benchmark's own translation unit never includes Embree and no per-ray call crosses units.
+#include <photon/mesh/mesh.hpp>
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace bench {
+
+/// A backend over one mesh.
+class mesh_side {
+public:
+    virtual ~mesh_side() = default;
+    /// Its name in the table.
+    [[nodiscard]] virtual std::string name() const = 0;
+    /// The closest hit's t of every ray in (0, inf), or -1 for a miss, into `t`.
+    virtual void cast(std::span<const photon::ray_t> rays, std::vector<double>& t) const = 0;
+};
+
+/// Embree 3 (float, rtcIntersect1, one build thread) over m's triangles, or null when mesh-bench
+/// was built without Embree.
+std::unique_ptr<mesh_side> make_embree_side(const photon::mesh& m);
+
+} // namespace bench
