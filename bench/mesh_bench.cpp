@@ -2,7 +2,7 @@
 // triangles, side by side with Embree 3 (where photon::embree is built: float, rtcIntersect1,
 // interleaved with photon's passes in this process) and with the brute-force loop over every
 // triangle on the small ones. One thread, photon in double precision, the same rays for all,
-// timed in thread CPU time. Usage: mesh-bench [MESHES_DIR]
+// timed in thread CPU time. Usage: mesh-bench [MESHES_DIR [MESH...]]
 // (libcgal-demo's data/meshes; its meshes are skipped, with a note, when absent).
 #include "mesh_bench_side.hpp"
 
@@ -152,18 +152,22 @@ void run(const std::string& name, const photon::indexed_mesh<double>& input) {
 
 int main(int argc, char** argv) {
     const std::filesystem::path dir = argc > 1 ? argv[1] : PHOTON_CGAL_MESHES_DIR;
+    // mesh-bench [DIR [MESH...]]: the named meshes of DIR only (e.g. elephant.off bunny00.off).
+    std::vector<std::string> only(argv + std::min(argc, 2), argv + argc);
     std::printf("| mesh | triangles | depth | build ms | BVH rays/s | hits | Embree rays/s | BVH / Embree | "
                 "same hit/miss | median t difference | brute force rays/s (BVH speed-up) |\n");
     std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
     const auto generated = [](int s) { return photon::make_icosphere<double>(s); };
-    run("icosphere 3", generated(3));
-    for (const char* file : {"elephant.off", "pig.stl", "bunny00.off"}) {
+    if (only.empty()) run("icosphere 3", generated(3));
+    const std::vector<std::string> files = only.empty() ? std::vector<std::string>{"elephant.off", "pig.stl", "bunny00.off"} : only;
+    for (const auto& file : files) {
         if (!std::filesystem::exists(dir / file)) {
-            std::printf("| %-14s | (absent: install libcgal-demo, or pass its data/meshes) |\n", file);
+            std::printf("| %-14s | (absent: install libcgal-demo, or pass its data/meshes) |\n", file.c_str());
             continue;
         }
         run(file, photon::read_mesh_file(dir / file));
     }
+    if (!only.empty()) return 0;
     run("icosphere 5", generated(5));
     run("icosphere 6", generated(6));
     return 0;

@@ -73,9 +73,23 @@ public:
         shear_z_ = T(1) / d[kz_];
     }
 
+    /// A hit found but not finished: t and the scaled barycentrics with their sum (the
+    /// divisions that make barycentrics are left to `finish`, done for the nearest hit only).
+    struct candidate {
+        T t, u, v, w, det;
+    };
+
     /// The hit with t_min < t < t_max, if any.
     [[nodiscard]] std::optional<triangle_hit<T>> intersect(const basic_triangle<T>& tri, T t_min,
                                                            T t_max) const noexcept {
+        if (const auto c = find(tri, t_min, t_max)) return finish(*c);
+        return std::nullopt;
+    }
+
+    /// The hit's t with t_min < t < t_max, if any, with what `finish` needs (the same t as
+    /// `intersect`'s: a closest-hit loop keeps the nearest candidate and finishes it alone).
+    [[nodiscard]] std::optional<candidate> find(const basic_triangle<T>& tri, T t_min,
+                                                T t_max) const noexcept {
         // Vertices relative to the origin, as arrays: GLM's operator[] is a switch.
         const std::array<T, 3> a = relative(tri.v0), b = relative(tri.v1), c = relative(tri.v2);
         // Shear and scale the vertices so the ray runs along +z from the origin (paper eq. 4).
@@ -101,7 +115,12 @@ public:
         const T az = shear_z_ * a[kz_], bz = shear_z_ * b[kz_], cz = shear_z_ * c[kz_];
         const T t = (u * az + v * bz + w * cz) / det;
         if (!(t > t_min) || !(t < t_max)) return std::nullopt;
-        return triangle_hit<T>{t, {u / det, v / det, w / det}};
+        return candidate{t, u, v, w, det};
+    }
+
+    /// The hit of a candidate: its t, and the barycentrics as the scaled ones over their sum.
+    [[nodiscard]] static triangle_hit<T> finish(const candidate& c) noexcept {
+        return {c.t, {c.u / c.det, c.v / c.det, c.w / c.det}};
     }
 
 private:

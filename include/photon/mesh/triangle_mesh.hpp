@@ -19,6 +19,7 @@
 #include <photon/mesh/bvh.hpp>
 #include <photon/mesh/indexed_mesh.hpp>
 #include <photon/mesh/triangle.hpp>
+#include <photon/mesh/wide_bvh.hpp>
 #include <photon/scene/hit.hpp>
 #include <photon/scene/shape.hpp>
 
@@ -77,11 +78,11 @@ public:
         if (ray.direction() == vec3<T>(T(0))) return std::nullopt;
         const data& d = *data_;
         const watertight_ray<T> wray(ray);
-        std::optional<triangle_hit<T>> best;
+        std::optional<typename watertight_ray<T>::candidate> best;
         std::uint32_t best_index = 0;
-        d.tree.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) {
+        d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) {
             for (std::uint32_t i = first; i < first + count; ++i) {
-                if (auto h = wray.intersect(d.triangles[i], t_min, t)) {
+                if (auto h = wray.find(d.triangles[i], t_min, t)) {
                     t = h->t;
                     best = h;
                     best_index = i;
@@ -89,7 +90,8 @@ public:
             }
             return t;
         });
-        return make_hit(best, best_index);
+        if (!best) return std::nullopt;
+        return make_hit(watertight_ray<T>::finish(*best), best_index);
     }
 
     /// The same query by testing every triangle in input order: the oracle for the BVH.
@@ -99,22 +101,23 @@ public:
         if (ray.direction() == vec3<T>(T(0))) return std::nullopt;
         const data& d = *data_;
         const watertight_ray<T> wray(ray);
-        std::optional<triangle_hit<T>> best;
+        std::optional<typename watertight_ray<T>::candidate> best;
         std::uint32_t best_index = 0;
         for (std::uint32_t i = 0; i < d.triangles.size(); ++i) {
-            if (auto h = wray.intersect(d.triangles[i], t_min, t_max)) {
+            if (auto h = wray.find(d.triangles[i], t_min, t_max)) {
                 t_max = h->t;
                 best = h;
                 best_index = i;
             }
         }
-        return make_hit(best, best_index);
+        if (!best) return std::nullopt;
+        return make_hit(watertight_ray<T>::finish(*best), best_index);
     }
 
     /// The hit on `triangles()[index]` at h (what `closest_hit` returns for it): for other
     /// backends (photon/mesh/embree_mesh.hpp) that find the triangle themselves.
     [[nodiscard]] mesh_hit<T> hit_on(std::uint32_t index, const triangle_hit<T>& h) const noexcept {
-        return *make_hit(h, index);
+        return make_hit(h, index);
     }
 
     /// Number of triangles kept.
@@ -133,6 +136,8 @@ public:
     }
     /// The BVH (for statistics and benchmarks).
     [[nodiscard]] const bvh<T>& tree() const noexcept { return data_->tree; }
+    /// The 4-wide BVH collapsed from it, which `closest_hit` traverses.
+    [[nodiscard]] const wide_bvh<T>& wide_tree() const noexcept { return data_->wide; }
 
     /// Warnings about this mesh, each `file:line:column: warning: ...` (set by the loader).
     [[nodiscard]] const std::vector<std::string>& warnings() const noexcept { return warnings_; }
@@ -144,7 +149,8 @@ private:
         std::vector<triangle_type> triangles; // BVH leaf order
         std::vector<vec3<T>> normals;
         std::vector<std::uint32_t> faces; // index in the input
-        bvh<T> tree;
+        bvh<T> tree;      // the binary SAH tree, as built
+        wide_bvh<T> wide; // the same, 4 children a node, float boxes: what rays traverse
         mesh_report report;
 
         data() = default;
@@ -171,6 +177,7 @@ private:
             for (std::size_t i = 0; i < kept.size(); ++i)
                 for (const auto v : kept[i]) boxes[i].extend(mesh.vertices[v]);
             tree = bvh<T>(boxes, options);
+            wide = wide_bvh<T>(tree);
             triangles.reserve(kept.size());
             normals.reserve(kept.size());
             faces.reserve(kept.size());
@@ -231,9 +238,8 @@ private:
         }
     };
 
-    std::optional<mesh_hit<T>> make_hit(const std::optional<triangle_hit<T>>& h,
-                                        std::uint32_t index) const noexcept {
-        if (!h) return std::nullopt;
+    mesh_hit<T> make_hit(const triangle_hit<T>& hit, std::uint32_t index) const noexcept {
+        const triangle_hit<T>* h = &hit;
         const data& d = *data_;
         mesh_hit<T> out;
         out.t = h->t;

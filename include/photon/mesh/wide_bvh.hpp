@@ -1,0 +1,322 @@
+#pragma once
+/// \file
+/// A 4-wide BVH for traversal, collapsed from the binary SAH tree of bvh.hpp: each node holds the
+/// float boxes of up to 4 children side by side (structure of arrays), so one ray meets all four
+/// with a few 4-lane operations; the children hit are visited nearest first. Leaves are the binary
+/// tree's leaves (ranges of `bvh::order()`), so primitives stay in the same order.
+///
+/// Conservative in float around double geometry: every box is rounded outward to float (lo down,
+/// hi up); the ray's origin is rounded both ways, and each slab plane is measured from the
+/// rounded origin that can only widen the slab (lo planes from the origin rounded up, hi planes
+/// from it rounded down); the entry distance is computed with 1 / direction shrunk, the exit with
+/// it grown, by 8 float roundings, which covers the roundings of the subtraction, the product and
+/// the reciprocal (Ize, "Robust BVH Ray Traversal", JCGT 2(2), 2013, gives 2 gamma(3) for one
+/// precision); t_max is rounded up to float. So a box the double ray touches within
+/// [t_min, t_max] (t_min >= 0) is never culled, and the BVH finds exactly the hit the brute-force
+/// loop finds with the same primitive test. A 0 * inf = NaN (the origin on a slab plane of a ray
+/// parallel to it) leaves the interval as it was: also conservative.
+///
+/// The 4-lane operations use GCC's vector extensions (GCC and Clang; SSE2 on x86-64 without any
+/// -march flag), with a plain loop elsewhere.
+#include <photon/mesh/bvh.hpp>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace photon {
+
+namespace detail {
+
+#if defined(__GNUC__)
+/// Four floats in one SSE register (GCC's vector extensions; Clang has them too).
+typedef float float4 __attribute__((vector_size(16)));
+typedef std::int32_t int4 __attribute__((vector_size(16)));
+[[nodiscard]] inline float4 load4(const float* p) noexcept {
+    float4 v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+[[nodiscard]] inline float4 splat4(float x) noexcept { return float4{x, x, x, x}; }
+/// a > b ? a : b lane by lane: b where a is NaN (x86's maxps).
+[[nodiscard]] inline float4 max4(float4 a, float4 b) noexcept { return a > b ? a : b; }
+/// a < b ? a : b lane by lane: b where a is NaN (x86's minps).
+[[nodiscard]] inline float4 min4(float4 a, float4 b) noexcept { return a < b ? a : b; }
+/// Bit i set where a[i] <= b[i].
+[[nodiscard]] inline unsigned le_bits(float4 a, float4 b) noexcept {
+    const int4 m = a <= b;
+#if defined(__SSE__)
+    return unsigned(__builtin_ia32_movmskps(reinterpret_cast<float4>(m)));
+#else
+    return unsigned(m[0] & 1) | unsigned(m[1] & 2) | unsigned(m[2] & 4) | unsigned(m[3] & 8);
+#endif
+}
+[[nodiscard]] inline float lane(float4 v, int i) noexcept { return v[i]; }
+#else
+/// Four floats, lane by lane (where GCC's vector extensions are missing).
+struct float4 {
+    float v[4];
+    friend float4 operator-(float4 a, float4 b) noexcept {
+        for (int i = 0; i < 4; ++i) a.v[i] -= b.v[i];
+        return a;
+    }
+    friend float4 operator*(float4 a, float4 b) noexcept {
+        for (int i = 0; i < 4; ++i) a.v[i] *= b.v[i];
+        return a;
+    }
+};
+[[nodiscard]] inline float4 load4(const float* p) noexcept { return {{p[0], p[1], p[2], p[3]}}; }
+[[nodiscard]] inline float4 splat4(float x) noexcept { return {{x, x, x, x}}; }
+[[nodiscard]] inline float4 max4(float4 a, float4 b) noexcept {
+    for (int i = 0; i < 4; ++i) a.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];
+    return a;
+}
+[[nodiscard]] inline float4 min4(float4 a, float4 b) noexcept {
+    for (int i = 0; i < 4; ++i) a.v[i] = a.v[i] < b.v[i] ? a.v[i] : b.v[i];
+    return a;
+}
+[[nodiscard]] inline unsigned le_bits(float4 a, float4 b) noexcept {
+    unsigned bits = 0;
+    for (int i = 0; i < 4; ++i) bits |= unsigned(a.v[i] <= b.v[i]) << i;
+    return bits;
+}
+[[nodiscard]] inline float lane(float4 v, int i) noexcept { return v.v[i]; }
+#endif
+
+/// v rounded to a float toward -inf (down) or +inf (up): the nearest float, stepped one ulp
+/// outward when that rounded the wrong way (by its bits, as std::nextafter would, but inline).
+template <std::floating_point T>
+[[nodiscard]] inline float round_to_float(T v, bool down) noexcept {
+    float f = static_cast<float>(v);
+    if (down ? T(f) > v : T(f) < v) {
+        // One ulp toward -inf (down) or +inf: f is finite here (an infinity never rounds the
+        // wrong way) and not both directions at zero (0 > v means v < 0: f = -0 or 0 steps to
+        // -denorm_min; 0 < v steps to +denorm_min).
+        auto bits = std::bit_cast<std::uint32_t>(f);
+        const bool negative = (bits >> 31) != 0;
+        if ((bits & 0x7fffffffu) == 0) bits = down ? 0x80000001u : 0x00000001u;
+        else if (negative == down) ++bits; // away from zero
+        else --bits;                        // toward zero
+        f = std::bit_cast<float>(bits);
+    }
+    return f;
+}
+
+} // namespace detail
+
+/// The 4-wide tree of a `bvh<T>`, traversed in float.
+template <std::floating_point T>
+class wide_bvh {
+public:
+    /// One node: the boxes of 4 children as lanes (an unused lane holds an empty box, which no
+    /// ray enters), and per child its node index (count 0) or its leaf range (count > 0).
+    struct alignas(64) node {
+        /// lo x, lo y, lo z, hi x, hi y, hi z, each for lanes 0..3.
+        float bounds[6][4];
+        std::uint32_t child[4];
+        std::uint32_t count[4];
+    };
+
+    wide_bvh() = default;
+
+    /// Collapses `tree`: each wide node takes the binary node's two children, then keeps opening
+    /// the inner child of largest surface area until it has 4 (or only leaves are left).
+    explicit wide_bvh(const bvh<T>& tree) {
+        if (tree.nodes().empty()) return;
+        nodes_.reserve(tree.nodes().size() / 2 + 1);
+        const auto& b = tree.nodes();
+        if (b[0].count > 0) {
+            // A single leaf: a root with that one child.
+            nodes_.push_back(empty_node());
+            set_lane(nodes_[0], 0, b[0].box, b[0].right_or_first, b[0].count);
+            return;
+        }
+        collapse(b, 0);
+    }
+
+    /// The nodes, root first (empty for an empty tree).
+    [[nodiscard]] const std::vector<node>& nodes() const noexcept { return nodes_; }
+
+    /// Visits the leaves a ray may reach within (t_min, t_max), t_min >= 0, nearest box first, as
+    /// `bvh::traverse` does: `leaf(first, count, t_max)` returns the new t_max.
+    template <class Leaf>
+    T traverse(const basic_ray<T>& ray, T t_min, T t_max, Leaf&& leaf) const noexcept {
+        if (nodes_.empty()) return t_max;
+        // 8 float roundings: entry distances shrink, exit distances grow (see the file comment).
+        constexpr float shrink = 1.0f - 8.0f * std::numeric_limits<float>::epsilon();
+        constexpr float grow = 1.0f + 8.0f * std::numeric_limits<float>::epsilon();
+        // Per axis: which row of a node's bounds is the near plane, the rounded origin each
+        // plane is measured from, and the shrunk or grown reciprocal, broadcast to 4 lanes.
+        int near_row[3], far_row[3];
+        detail::float4 near_origin[3], far_origin[3], near_inverse[3], far_inverse[3];
+        const T origin[3] = {ray.origin().x, ray.origin().y, ray.origin().z};
+        const T direction[3] = {ray.direction().x, ray.direction().y, ray.direction().z};
+        for (int a = 0; a < 3; ++a) {
+            const T d = direction[a];
+            const float lo_origin = detail::round_to_float(origin[a], false); // for lo planes
+            const float hi_origin = detail::round_to_float(origin[a], true);  // for hi planes
+            const float inverse = static_cast<float>(T(1) / d); // +-inf for a zero component
+            const bool positive = !std::signbit(d);
+            near_row[a] = positive ? a : a + 3;
+            far_row[a] = positive ? a + 3 : a;
+            near_origin[a] = detail::splat4(positive ? lo_origin : hi_origin);
+            far_origin[a] = detail::splat4(positive ? hi_origin : lo_origin);
+            near_inverse[a] = detail::splat4(inverse * shrink);
+            far_inverse[a] = detail::splat4(inverse * grow);
+        }
+        const detail::float4 t_min_4 = detail::splat4(detail::round_to_float(t_min, true));
+        float t_max_f = detail::round_to_float(t_max, false);
+
+        // The entry being visited is kept out of the stack: of the children a node's test hits,
+        // the nearest is visited next and the others are pushed, farthest deepest. Each entry
+        // keeps its box's entry distance, so that one a closer hit has put out of reach since
+        // it was pushed is dropped without a second box test.
+        entry stack[3 * 64 + 4];
+        int top = 0;
+        entry current{0, 0, 0.0f};
+        for (;;) {
+            if (current.count > 0) {
+                t_max = leaf(current.index, current.count, t_max);
+                t_max_f = detail::round_to_float(t_max, false);
+            } else {
+                const node& n = nodes_[current.index];
+                // The slab test of the 4 boxes; a NaN distance (0 * inf) leaves the interval.
+                detail::float4 lo = t_min_4, hi = detail::splat4(t_max_f);
+                for (int a = 0; a < 3; ++a) {
+                    const detail::float4 t0 =
+                        (detail::load4(n.bounds[near_row[a]]) - near_origin[a]) * near_inverse[a];
+                    const detail::float4 t1 =
+                        (detail::load4(n.bounds[far_row[a]]) - far_origin[a]) * far_inverse[a];
+                    lo = detail::max4(t0, lo);
+                    hi = detail::min4(t1, hi);
+                }
+                unsigned hits = detail::le_bits(lo, hi);
+                if (hits != 0) {
+                    // Nearest first: one or two lanes are the common cases.
+                    int first = std::countr_zero(hits);
+                    hits &= hits - 1;
+                    if (hits == 0) {
+                        current = make_entry(n, first, lo);
+                        continue;
+                    }
+                    int second = std::countr_zero(hits);
+                    hits &= hits - 1;
+                    if (hits == 0) {
+                        if (detail::lane(lo, second) < detail::lane(lo, first))
+                            std::swap(first, second);
+                        stack[top++] = make_entry(n, second, lo);
+                        current = make_entry(n, first, lo);
+                        continue;
+                    }
+                    // Three or four: insertion by entry distance.
+                    int order[4] = {first, second, 0, 0};
+                    int k = 2;
+                    if (detail::lane(lo, second) < detail::lane(lo, first)) std::swap(order[0], order[1]);
+                    while (hits != 0) {
+                        const int l = std::countr_zero(hits);
+                        hits &= hits - 1;
+                        int j = k++;
+                        while (j > 0 && detail::lane(lo, order[j - 1]) > detail::lane(lo, l)) {
+                            order[j] = order[j - 1];
+                            --j;
+                        }
+                        order[j] = l;
+                    }
+                    for (int j = k - 1; j > 0; --j) stack[top++] = make_entry(n, order[j], lo);
+                    current = make_entry(n, order[0], lo);
+                    continue;
+                }
+            }
+            // Pop, dropping what a closer hit found since has put out of reach.
+            for (;;) {
+                if (top == 0) return t_max;
+                current = stack[--top];
+                if (current.t <= t_max_f) break;
+            }
+        }
+    }
+
+private:
+    struct entry {
+        std::uint32_t index, count;
+        float t;
+    };
+
+    entry make_entry(const node& n, int lane, detail::float4 t_near) const noexcept {
+        const auto l = static_cast<std::size_t>(lane);
+#if defined(__GNUC__)
+        // The child's node (two cache lines) is likely visited soon: start loading it.
+        if (n.count[l] == 0) {
+            const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
+            __builtin_prefetch(p);
+            __builtin_prefetch(p + 64);
+        }
+#endif
+        return {n.child[l], n.count[l], detail::lane(t_near, lane)};
+    }
+
+    static node empty_node() noexcept {
+        node n{};
+        for (int lane = 0; lane < 4; ++lane) {
+            for (int a = 0; a < 3; ++a) {
+                n.bounds[a][lane] = std::numeric_limits<float>::infinity();
+                n.bounds[a + 3][lane] = -std::numeric_limits<float>::infinity();
+            }
+            n.child[lane] = 0;
+            n.count[lane] = 0;
+        }
+        return n;
+    }
+
+    static void set_lane(node& n, int lane, const aabb<T>& box, std::uint32_t child,
+                         std::uint32_t count) noexcept {
+        const auto l = static_cast<std::size_t>(lane);
+        for (int a = 0; a < 3; ++a) {
+            n.bounds[a][l] = detail::round_to_float(box.lo[a], true);
+            n.bounds[a + 3][l] = detail::round_to_float(box.hi[a], false);
+        }
+        n.child[l] = child;
+        n.count[l] = count;
+    }
+
+    // Makes the wide node for binary inner node b and returns its index.
+    std::uint32_t collapse(const std::vector<typename bvh<T>::node>& bin, std::uint32_t b) {
+        std::array<std::uint32_t, 4> kids{b + 1, bin[b].right_or_first, 0, 0};
+        int size = 2;
+        while (size < 4) {
+            int best = -1;
+            T best_area = -1;
+            for (int i = 0; i < size; ++i) {
+                const auto& c = bin[kids[static_cast<std::size_t>(i)]];
+                if (c.count == 0 && c.box.area() > best_area) {
+                    best_area = c.box.area();
+                    best = i;
+                }
+            }
+            if (best < 0) break;
+            const std::uint32_t open = kids[static_cast<std::size_t>(best)];
+            kids[static_cast<std::size_t>(best)] = open + 1;
+            kids[static_cast<std::size_t>(size++)] = bin[open].right_or_first;
+        }
+        const auto index = static_cast<std::uint32_t>(nodes_.size());
+        nodes_.push_back(empty_node());
+        for (int i = 0; i < size; ++i) {
+            const auto& c = bin[kids[static_cast<std::size_t>(i)]];
+            if (c.count > 0) {
+                set_lane(nodes_[index], i, c.box, c.right_or_first, c.count);
+            } else {
+                const std::uint32_t child = collapse(bin, kids[static_cast<std::size_t>(i)]);
+                set_lane(nodes_[index], i, c.box, child, 0);
+            }
+        }
+        return index;
+    }
+
+    std::vector<node> nodes_;
+};
+
+} // namespace photon
