@@ -59,7 +59,7 @@ template <std::floating_point T>
 class watertight_ray {
 public:
     /// Precomputes the permutation and shear of `ray` (its direction must not be zero).
-    explicit watertight_ray(const basic_ray<T>& ray) noexcept : origin_(ray.origin()) {
+    explicit watertight_ray(const basic_ray<T>& ray) noexcept {
         const std::array<T, 3> d{ray.direction().x, ray.direction().y, ray.direction().z};
         const std::array<T, 3> a{std::fabs(d[0]), std::fabs(d[1]), std::fabs(d[2])};
         kz_ = a[0] > a[1] ? (a[0] > a[2] ? 0 : 2) : (a[1] > a[2] ? 1 : 2);
@@ -68,6 +68,10 @@ public:
         // Swapping x and y when the z direction is negative keeps the winding, hence the sign
         // of the edge functions, the same for every ray (paper, listing 1).
         if (d[kz_] < T(0)) std::swap(kx_, ky_);
+        const T* o = &ray.origin().x;
+        o_[0] = o[kx_];
+        o_[1] = o[ky_];
+        o_[2] = o[kz_];
         shear_x_ = d[kx_] / d[kz_];
         shear_y_ = d[ky_] / d[kz_];
         shear_z_ = T(1) / d[kz_];
@@ -90,12 +94,16 @@ public:
     /// `intersect`'s: a closest-hit loop keeps the nearest candidate and finishes it alone).
     [[nodiscard]] std::optional<candidate> find(const basic_triangle<T>& tri, T t_min,
                                                 T t_max) const noexcept {
-        // Vertices relative to the origin, as arrays: GLM's operator[] is a switch.
-        const std::array<T, 3> a = relative(tri.v0), b = relative(tri.v1), c = relative(tri.v2);
+        // Vertices relative to the origin, in the ray's permuted axes (read through pointers:
+        // GLM's operator[] is a switch).
+        const T *pa = &tri.v0.x, *pb = &tri.v1.x, *pc = &tri.v2.x;
+        const T a[3] = {pa[kx_] - o_[0], pa[ky_] - o_[1], pa[kz_] - o_[2]};
+        const T b[3] = {pb[kx_] - o_[0], pb[ky_] - o_[1], pb[kz_] - o_[2]};
+        const T c[3] = {pc[kx_] - o_[0], pc[ky_] - o_[1], pc[kz_] - o_[2]};
         // Shear and scale the vertices so the ray runs along +z from the origin (paper eq. 4).
-        const T ax = a[kx_] - shear_x_ * a[kz_], ay = a[ky_] - shear_y_ * a[kz_];
-        const T bx = b[kx_] - shear_x_ * b[kz_], by = b[ky_] - shear_y_ * b[kz_];
-        const T cx = c[kx_] - shear_x_ * c[kz_], cy = c[ky_] - shear_y_ * c[kz_];
+        const T ax = a[0] - shear_x_ * a[2], ay = a[1] - shear_y_ * a[2];
+        const T bx = b[0] - shear_x_ * b[2], by = b[1] - shear_y_ * b[2];
+        const T cx = c[0] - shear_x_ * c[2], cy = c[1] - shear_y_ * c[2];
         // Scaled barycentrics: U weighs v0 (edge v1 v2), V weighs v1, W weighs v2.
         T u = edge(cx, cy, bx, by);
         T v = edge(ax, ay, cx, cy);
@@ -107,12 +115,14 @@ public:
                 w = static_cast<float>(edge<double>(bx, by, ax, ay));
             }
         }
-        // Inside when no edge function has a sign opposite to another (two-sided test).
-        if ((u < T(0) || v < T(0) || w < T(0)) && (u > T(0) || v > T(0) || w > T(0)))
-            return std::nullopt;
+        // Inside when no edge function has a sign opposite to another (two-sided test). Bitwise
+        // operators: no branch per comparison (their signs are unpredictable).
+        const bool negative = (u < T(0)) | (v < T(0)) | (w < T(0));
+        const bool positive = (u > T(0)) | (v > T(0)) | (w > T(0));
+        if (negative & positive) return std::nullopt;
         const T det = u + v + w;
         if (det == T(0)) return std::nullopt; // the ray lies in the triangle's plane
-        const T az = shear_z_ * a[kz_], bz = shear_z_ * b[kz_], cz = shear_z_ * c[kz_];
+        const T az = shear_z_ * a[2], bz = shear_z_ * b[2], cz = shear_z_ * c[2];
         const T t = (u * az + v * bz + w * cz) / det;
         if (!(t > t_min) || !(t < t_max)) return std::nullopt;
         return candidate{t, u, v, w, det};
@@ -124,10 +134,6 @@ public:
     }
 
 private:
-    [[nodiscard]] std::array<T, 3> relative(const vec3<T>& v) const noexcept {
-        return {v.x - origin_.x, v.y - origin_.y, v.z - origin_.z};
-    }
-
     /// The 2-D cross product p x q as (p x q - q x p) / 2: equal to p x q when products are
     /// rounded one by one, and exactly antisymmetric (edge(p, q) == -edge(q, p)) even when the
     /// compiler fuses one product of each difference into an FMA.
@@ -138,7 +144,7 @@ private:
         return U(0.5) * (pq - qp);
     }
 
-    vec3<T> origin_;
+    T o_[3] = {0, 0, 0}; // the origin in the permuted axes (kx, ky, kz)
     std::size_t kx_ = 0, ky_ = 1, kz_ = 2;
     T shear_x_ = 0, shear_y_ = 0, shear_z_ = 1;
 };

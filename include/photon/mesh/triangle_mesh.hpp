@@ -89,6 +89,15 @@ public:
                 }
             }
             return t;
+        }, [&](std::uint32_t first, std::uint32_t count) {
+#if defined(__GNUC__)
+            // A leaf's triangles are the likeliest cache misses on a large mesh.
+            const char* p = reinterpret_cast<const char*>(d.triangles.data() + first);
+            for (std::size_t b = 0; b < count * sizeof(triangle_type); b += 64)
+                __builtin_prefetch(p + b);
+#else
+            (void)first, (void)count;
+#endif
         });
         if (!best) return std::nullopt;
         return make_hit(watertight_ray<T>::finish(*best), best_index);

@@ -55,7 +55,7 @@ typedef std::int32_t int4 __attribute__((vector_size(16)));
     return unsigned(m[0] & 1) | unsigned(m[1] & 2) | unsigned(m[2] & 4) | unsigned(m[3] & 8);
 #endif
 }
-[[nodiscard]] inline float lane(float4 v, int i) noexcept { return v[i]; }
+inline void store4(float* p, float4 v) noexcept { __builtin_memcpy(p, &v, sizeof v); }
 #else
 /// Four floats, lane by lane (where GCC's vector extensions are missing).
 struct float4 {
@@ -84,7 +84,9 @@ struct float4 {
     for (int i = 0; i < 4; ++i) bits |= unsigned(a.v[i] <= b.v[i]) << i;
     return bits;
 }
-[[nodiscard]] inline float lane(float4 v, int i) noexcept { return v.v[i]; }
+inline void store4(float* p, float4 v) noexcept {
+    for (int i = 0; i < 4; ++i) p[i] = v.v[i];
+}
 #endif
 
 /// v rounded to a float toward -inf (down) or +inf (up): the nearest float, stepped one ulp
@@ -108,23 +110,28 @@ template <std::floating_point T>
 
 } // namespace detail
 
-/// The 4-wide tree of a `bvh<T>`, traversed in float.
-template <std::floating_point T>
+/// The Width-wide tree of a `bvh<T>` (Width a multiple of 4), traversed in float.
+template <std::floating_point T, int Width = 8>
 class wide_bvh {
+    static_assert(Width % 4 == 0 && Width <= 32, "photon::wide_bvh: Width must be 4, 8, ...");
+
 public:
-    /// One node: the boxes of 4 children as lanes (an unused lane holds an empty box, which no
-    /// ray enters), and per child its node index (count 0) or its leaf range (count > 0).
+    /// Children a node.
+    static constexpr int width = Width;
+
+    /// One node: the boxes of its children as lanes (an unused lane holds an empty box, which
+    /// no ray enters), and per child its node index (count 0) or its leaf range (count > 0).
     struct alignas(64) node {
-        /// lo x, lo y, lo z, hi x, hi y, hi z, each for lanes 0..3.
-        float bounds[6][4];
-        std::uint32_t child[4];
-        std::uint32_t count[4];
+        /// lo x, lo y, lo z, hi x, hi y, hi z, each for lanes 0 .. Width - 1.
+        float bounds[6][Width];
+        std::uint32_t child[Width];
+        std::uint32_t count[Width];
     };
 
     wide_bvh() = default;
 
     /// Collapses `tree`: each wide node takes the binary node's two children, then keeps opening
-    /// the inner child of largest surface area until it has 4 (or only leaves are left).
+    /// the inner child of largest surface area until it has Width (or only leaves are left).
     explicit wide_bvh(const bvh<T>& tree) {
         if (tree.nodes().empty()) return;
         nodes_.reserve(tree.nodes().size() / 2 + 1);
@@ -145,6 +152,27 @@ public:
     /// `bvh::traverse` does: `leaf(first, count, t_max)` returns the new t_max.
     template <class Leaf>
     T traverse(const basic_ray<T>& ray, T t_min, T t_max, Leaf&& leaf) const noexcept {
+        return traverse(ray, t_min, t_max, leaf, [](std::uint32_t, std::uint32_t) {});
+    }
+
+    /// The same, calling `prefetch(first, count)` as soon as a leaf is found to be entered
+    /// (before its turn comes): a hint to start loading its primitives.
+    template <class Leaf, class Prefetch>
+    T traverse(const basic_ray<T>& ray, T t_min, T t_max, Leaf&& leaf,
+               Prefetch&& prefetch) const noexcept {
+        const auto make_entry = [&](const node& n, int lane, const float* t_near) {
+            const auto l = static_cast<std::size_t>(lane);
+            if (n.count[l] > 0) {
+                prefetch(n.child[l], n.count[l]);
+            } else {
+#if defined(__GNUC__)
+                // The child's node is likely visited soon: start loading its cache lines.
+                const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
+                for (std::size_t b = 0; b < sizeof(node); b += 64) __builtin_prefetch(p + b);
+#endif
+            }
+            return entry{n.child[l], n.count[l], t_near[l]};
+        };
         if (nodes_.empty()) return t_max;
         // 8 float roundings: entry distances shrink, exit distances grow (see the file comment).
         constexpr float shrink = 1.0f - 8.0f * std::numeric_limits<float>::epsilon();
@@ -175,7 +203,7 @@ public:
         // the nearest is visited next and the others are pushed, farthest deepest. Each entry
         // keeps its box's entry distance, so that one a closer hit has put out of reach since
         // it was pushed is dropped without a second box test.
-        entry stack[3 * 64 + 4];
+        entry stack[(Width - 1) * 64 + Width];
         int top = 0;
         entry current{0, 0, 0.0f};
         for (;;) {
@@ -184,50 +212,58 @@ public:
                 t_max_f = detail::round_to_float(t_max, false);
             } else {
                 const node& n = nodes_[current.index];
-                // The slab test of the 4 boxes; a NaN distance (0 * inf) leaves the interval.
-                detail::float4 lo = t_min_4, hi = detail::splat4(t_max_f);
-                for (int a = 0; a < 3; ++a) {
-                    const detail::float4 t0 =
-                        (detail::load4(n.bounds[near_row[a]]) - near_origin[a]) * near_inverse[a];
-                    const detail::float4 t1 =
-                        (detail::load4(n.bounds[far_row[a]]) - far_origin[a]) * far_inverse[a];
-                    lo = detail::max4(t0, lo);
-                    hi = detail::min4(t1, hi);
+                // The slab test of the boxes, 4 lanes at a time; a NaN distance (0 * inf)
+                // leaves the interval as it was.
+                float t_near[Width];
+                unsigned hits = 0;
+                const detail::float4 t_max_4 = detail::splat4(t_max_f);
+                for (int c = 0; c < Width; c += 4) {
+                    detail::float4 lo = t_min_4, hi = t_max_4;
+                    for (int a = 0; a < 3; ++a) {
+                        const detail::float4 t0 =
+                            (detail::load4(&n.bounds[near_row[a]][c]) - near_origin[a]) *
+                            near_inverse[a];
+                        const detail::float4 t1 =
+                            (detail::load4(&n.bounds[far_row[a]][c]) - far_origin[a]) *
+                            far_inverse[a];
+                        lo = detail::max4(t0, lo);
+                        hi = detail::min4(t1, hi);
+                    }
+                    hits |= detail::le_bits(lo, hi) << c;
+                    detail::store4(&t_near[c], lo);
                 }
-                unsigned hits = detail::le_bits(lo, hi);
                 if (hits != 0) {
                     // Nearest first: one or two lanes are the common cases.
                     int first = std::countr_zero(hits);
                     hits &= hits - 1;
                     if (hits == 0) {
-                        current = make_entry(n, first, lo);
+                        current = make_entry(n, first, t_near);
                         continue;
                     }
                     int second = std::countr_zero(hits);
                     hits &= hits - 1;
                     if (hits == 0) {
-                        if (detail::lane(lo, second) < detail::lane(lo, first))
-                            std::swap(first, second);
-                        stack[top++] = make_entry(n, second, lo);
-                        current = make_entry(n, first, lo);
+                        if (t_near[second] < t_near[first]) std::swap(first, second);
+                        stack[top++] = make_entry(n, second, t_near);
+                        current = make_entry(n, first, t_near);
                         continue;
                     }
-                    // Three or four: insertion by entry distance.
-                    int order[4] = {first, second, 0, 0};
+                    // Three or more: insertion by entry distance.
+                    int order[Width] = {first, second};
                     int k = 2;
-                    if (detail::lane(lo, second) < detail::lane(lo, first)) std::swap(order[0], order[1]);
+                    if (t_near[second] < t_near[first]) std::swap(order[0], order[1]);
                     while (hits != 0) {
                         const int l = std::countr_zero(hits);
                         hits &= hits - 1;
                         int j = k++;
-                        while (j > 0 && detail::lane(lo, order[j - 1]) > detail::lane(lo, l)) {
+                        while (j > 0 && t_near[order[j - 1]] > t_near[l]) {
                             order[j] = order[j - 1];
                             --j;
                         }
                         order[j] = l;
                     }
-                    for (int j = k - 1; j > 0; --j) stack[top++] = make_entry(n, order[j], lo);
-                    current = make_entry(n, order[0], lo);
+                    for (int j = k - 1; j > 0; --j) stack[top++] = make_entry(n, order[j], t_near);
+                    current = make_entry(n, order[0], t_near);
                     continue;
                 }
             }
@@ -246,22 +282,9 @@ private:
         float t;
     };
 
-    entry make_entry(const node& n, int lane, detail::float4 t_near) const noexcept {
-        const auto l = static_cast<std::size_t>(lane);
-#if defined(__GNUC__)
-        // The child's node (two cache lines) is likely visited soon: start loading it.
-        if (n.count[l] == 0) {
-            const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
-            __builtin_prefetch(p);
-            __builtin_prefetch(p + 64);
-        }
-#endif
-        return {n.child[l], n.count[l], detail::lane(t_near, lane)};
-    }
-
     static node empty_node() noexcept {
         node n{};
-        for (int lane = 0; lane < 4; ++lane) {
+        for (int lane = 0; lane < Width; ++lane) {
             for (int a = 0; a < 3; ++a) {
                 n.bounds[a][lane] = std::numeric_limits<float>::infinity();
                 n.bounds[a + 3][lane] = -std::numeric_limits<float>::infinity();
@@ -285,9 +308,9 @@ private:
 
     // Makes the wide node for binary inner node b and returns its index.
     std::uint32_t collapse(const std::vector<typename bvh<T>::node>& bin, std::uint32_t b) {
-        std::array<std::uint32_t, 4> kids{b + 1, bin[b].right_or_first, 0, 0};
+        std::array<std::uint32_t, Width> kids{b + 1, bin[b].right_or_first};
         int size = 2;
-        while (size < 4) {
+        while (size < Width) {
             int best = -1;
             T best_area = -1;
             for (int i = 0; i < size; ++i) {
