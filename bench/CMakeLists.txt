@@ -26,6 +26,23 @@ if(PHOTON_WITH_OPENMESH)
   endif()
 endif()
 
+# ---- mesh-accuracy (the mesh issue): each mesh backend against CGAL's exact kernel ------------------
+# Run by hand; its mesh.csv is the fourth panel of docs/images/accuracy.png (docs/accuracy.md).
+if(PHOTON_WITH_OPENMESH AND PHOTON_WITH_CGAL)
+  find_package(CGAL CONFIG QUIET)
+  if(CGAL_FOUND)
+    add_executable(mesh-accuracy mesh_accuracy.cpp)
+    target_link_libraries(mesh-accuracy PRIVATE photon::openmesh CGAL::CGAL photon_warnings)
+    target_compile_definitions(mesh-accuracy PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_bench_meshes}")
+    if(PHOTON_WITH_EMBREE)
+      target_sources(mesh-accuracy PRIVATE mesh_bench_embree.cpp)
+      target_link_libraries(mesh-accuracy PRIVATE photon::embree)
+    else()
+      target_sources(mesh-accuracy PRIVATE mesh_bench_no_embree.cpp)
+    endif()
+  endif()
+endif()
+
 add_executable(photon-accuracy accuracy.cpp)
 target_link_libraries(photon-accuracy PRIVATE photon::photon photon_warnings)
 target_compile_definitions(photon-accuracy PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -10,10 +10,21 @@ namespace {
 
 class embree_side final : public bench::mesh_side {
 public:
-    explicit embree_side(const photon::mesh& m) : mesh_(m) {}
-    [[nodiscard]] std::string name() const override { return "Embree 3 (float)"; }
+    embree_side(const photon::mesh& m, bool robust, bool raw)
+        : mesh_(m, photon::embree_options{.robust = robust}), robust_(robust), raw_(raw) {}
+    [[nodiscard]] std::string name() const override {
+        return robust_ ? "Embree 3 robust (float)" : "Embree 3 (float)";
+    }
     void cast(std::span<const photon::ray_t> rays, std::vector<double>& t) const override {
         t.resize(rays.size());
+        if (!raw_) {
+            const double inf = std::numeric_limits<double>::infinity();
+            for (std::size_t i = 0; i < rays.size(); ++i) {
+                const auto h = mesh_.closest_hit(rays[i], 0.0, inf);
+                t[i] = h ? h->t : -1.0;
+            }
+            return;
+        }
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -38,10 +49,12 @@ public:
 
 private:
     photon::embree_mesh mesh_;
+    bool robust_, raw_;
 };
 
 } // namespace
 
-std::unique_ptr<bench::mesh_side> bench::make_embree_side(const photon::mesh& m) {
-    return std::make_unique<embree_side>(m);
+std::unique_ptr<bench::mesh_side> bench::make_embree_side(const photon::mesh& m, bool robust,
+                                                          bool raw) {
+    return std::make_unique<embree_side>(m, robust, raw);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// mesh-bench's second column: another backend casting the same rays over the same triangles
+// mesh-bench's second column (and mesh-accuracy's Embree rows): another backend casting the same rays over the same triangles
 // (Embree where photon::embree is built, nothing otherwise), behind a batch call so that the
 // benchmark's own translation unit never includes Embree and no per-ray call crosses units.
 #include <photon/mesh/mesh.hpp>
@@ -21,8 +21,10 @@ public:
     virtual void cast(std::span<const photon::ray_t> rays, std::vector<double>& t) const = 0;
 };
 
-/// Embree 3 (float, rtcIntersect1, one build thread) over m's triangles, or null when mesh-bench
-/// was built without Embree.
-std::unique_ptr<mesh_side> make_embree_side(const photon::mesh& m);
+/// Embree 3 (float, rtcIntersect1, one build thread) over m's triangles, or null when built
+/// without Embree. `robust`: RTC_SCENE_FLAG_ROBUST. `raw`: Embree's own call with tnear 0 (the
+/// speed figure); otherwise photon::embree_mesh::closest_hit (what a user of the backend gets).
+std::unique_ptr<mesh_side> make_embree_side(const photon::mesh& m, bool robust = false,
+                                            bool raw = true);
 
 } // namespace bench

@@ -2,11 +2,13 @@
 """Plots docs/images/accuracy.png from the CSV files photon-accuracy writes.
 
     build/bench/photon-accuracy --out accuracy-results
+    build/bench/mesh-accuracy --out accuracy-results       # optional: the fourth panel (meshes)
     python3 bench/plot_accuracy.py accuracy-results docs/images/accuracy.png
 
 Needs matplotlib (pip install matplotlib, or apt install python3-matplotlib). Not run in CI.
 """
 import csv
+import os
 import sys
 
 import matplotlib
@@ -24,7 +26,8 @@ def main():
     src = sys.argv[1] if len(sys.argv) > 1 else "accuracy-results"
     dst = sys.argv[2] if len(sys.argv) > 2 else "docs/images/accuracy.png"
     inter, rng, dens = rows(f"{src}/intersection.csv"), rows(f"{src}/rng.csv"), rows(f"{src}/density.csv")
-    fig, axes = plt.subplots(1, 3, figsize=(16, 6.2))
+    meshes = rows(f"{src}/mesh.csv") if os.path.exists(f"{src}/mesh.csv") else []
+    fig, axes = plt.subplots(1, 4 if meshes else 3, figsize=(21 if meshes else 16, 6.2))
 
     # 1. intersection: cost against the fraction of rays whose closest surface is wrong.
     ax = axes[0]
@@ -77,9 +80,34 @@ def main():
     ax.set_title("Photon count: cost against error\n(against a 10^7-photon reference)")
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14))
 
+    if meshes:
+        plot_meshes(axes[3], meshes)
+
     fig.tight_layout()
     fig.savefig(dst, dpi=110)
     print(f"wrote {dst}")
+
+
+def plot_meshes(ax, meshes):
+    """4. mesh backends: cost against the fraction of rays whose hit/miss differs from CGAL's."""
+    floor = 1e-6  # no wrong ray is drawn here, on the axis
+    markers = {"ordinary": "o", "grazing": "^"}
+    colours = ["tab:green", "tab:olive", "tab:red", "tab:orange", "tab:purple"]
+    backends = list(dict.fromkeys(r["backend"] for r in meshes))
+    for r in meshes:
+        wrong = float(r["wrong_hit_miss"])
+        x, y = float(r["ns_per_ray"]), max(wrong, floor)
+        ax.scatter(x, y, marker=markers[r["rays"]], color=colours[backends.index(r["backend"]) % len(colours)],
+                   s=70, edgecolor="black", linewidth=0.5, label=f'{r["backend"]}, {r["rays"]}')
+        ax.annotate(f'{float(r["median_relative_t_error"]):.0e}', (x, y), textcoords="offset points",
+                    xytext=(5, 4), fontsize=7)
+    ax.set_yscale("log")
+    ax.axhline(floor, color="gray", linestyle=":", linewidth=1)
+    ax.text(ax.get_xlim()[0], floor * 1.3, " none wrong", color="gray", fontsize=8)
+    ax.set_xlabel("ns per ray (closest hit, elephant.off, one thread)")
+    ax.set_ylabel("fraction of rays with the wrong hit/miss")
+    ax.set_title("Meshes: cost against error\n(exact answer: CGAL Epeck; labels: median relative t error)")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
 
 
 if __name__ == "__main__":

@@ -131,18 +131,25 @@ public:
     wide_bvh() = default;
 
     /// Collapses `tree`: each wide node takes the binary node's two children, then keeps opening
-    /// the inner child of largest surface area until it has Width (or only leaves are left).
-    explicit wide_bvh(const bvh<T>& tree) {
+    /// the inner child of largest surface area until it has Width (or only leaves are left). An
+    /// inner binary node over at most `merge` primitives becomes one leaf instead (its
+    /// primitives are one range of `order()`, the tree being stored depth first): fewer, fuller
+    /// wide nodes for a few more primitive tests.
+    explicit wide_bvh(const bvh<T>& tree, std::uint32_t merge = 4) : merge_(merge) {
         if (tree.nodes().empty()) return;
         nodes_.reserve(tree.nodes().size() / 2 + 1);
         const auto& b = tree.nodes();
-        if (b[0].count > 0) {
+        ranges_.resize(b.size());
+        range_of(b, 0);
+        if (is_leaf(b, 0)) {
             // A single leaf: a root with that one child.
             nodes_.push_back(empty_node());
-            set_lane(nodes_[0], 0, b[0].box, b[0].right_or_first, b[0].count);
-            return;
+            set_lane(nodes_[0], 0, b[0].box, ranges_[0].first, ranges_[0].count);
+        } else {
+            collapse(b, 0);
         }
-        collapse(b, 0);
+        ranges_.clear();
+        ranges_.shrink_to_fit();
     }
 
     /// The nodes, root first (empty for an empty tree).
@@ -214,10 +221,12 @@ public:
                 const node& n = nodes_[current.index];
                 // The slab test of the boxes, 4 lanes at a time; a NaN distance (0 * inf)
                 // leaves the interval as it was.
-                float t_near[Width];
+                float t_near[Width] = {};
                 unsigned hits = 0;
                 const detail::float4 t_max_4 = detail::splat4(t_max_f);
                 for (int c = 0; c < Width; c += 4) {
+                    // Lanes are filled from 0: an unused first lane (lo > hi) ends the node.
+                    if (c > 0 && !(n.bounds[0][c] <= n.bounds[3][c])) break;
                     detail::float4 lo = t_min_4, hi = t_max_4;
                     for (int a = 0; a < 3; ++a) {
                         const detail::float4 t0 =
@@ -306,6 +315,23 @@ private:
         n.count[l] = count;
     }
 
+    struct range {
+        std::uint32_t first = 0, count = 0;
+    };
+
+    // The primitives under binary node b (one range: leaves are numbered depth first).
+    range range_of(const std::vector<typename bvh<T>::node>& bin, std::uint32_t b) {
+        if (bin[b].count > 0) return ranges_[b] = {bin[b].right_or_first, bin[b].count};
+        const range l = range_of(bin, b + 1), r = range_of(bin, bin[b].right_or_first);
+        return ranges_[b] = {std::min(l.first, r.first), l.count + r.count};
+    }
+
+    // A lane of its own: a binary leaf, or a subtree small enough to merge into one.
+    [[nodiscard]] bool is_leaf(const std::vector<typename bvh<T>::node>& bin,
+                               std::uint32_t b) const noexcept {
+        return bin[b].count > 0 || ranges_[b].count <= merge_;
+    }
+
     // Makes the wide node for binary inner node b and returns its index.
     std::uint32_t collapse(const std::vector<typename bvh<T>::node>& bin, std::uint32_t b) {
         std::array<std::uint32_t, Width> kids{b + 1, bin[b].right_or_first};
@@ -314,9 +340,9 @@ private:
             int best = -1;
             T best_area = -1;
             for (int i = 0; i < size; ++i) {
-                const auto& c = bin[kids[static_cast<std::size_t>(i)]];
-                if (c.count == 0 && c.box.area() > best_area) {
-                    best_area = c.box.area();
+                const std::uint32_t k = kids[static_cast<std::size_t>(i)];
+                if (!is_leaf(bin, k) && bin[k].box.area() > best_area) {
+                    best_area = bin[k].box.area();
                     best = i;
                 }
             }
@@ -328,17 +354,19 @@ private:
         const auto index = static_cast<std::uint32_t>(nodes_.size());
         nodes_.push_back(empty_node());
         for (int i = 0; i < size; ++i) {
-            const auto& c = bin[kids[static_cast<std::size_t>(i)]];
-            if (c.count > 0) {
-                set_lane(nodes_[index], i, c.box, c.right_or_first, c.count);
+            const std::uint32_t k = kids[static_cast<std::size_t>(i)];
+            if (is_leaf(bin, k)) {
+                set_lane(nodes_[index], i, bin[k].box, ranges_[k].first, ranges_[k].count);
             } else {
-                const std::uint32_t child = collapse(bin, kids[static_cast<std::size_t>(i)]);
-                set_lane(nodes_[index], i, c.box, child, 0);
+                const std::uint32_t child = collapse(bin, k);
+                set_lane(nodes_[index], i, bin[k].box, child, 0);
             }
         }
         return index;
     }
 
+    std::uint32_t merge_ = 4;
+    std::vector<range> ranges_; // only while collapsing
     std::vector<node> nodes_;
 };
 
