@@ -70,12 +70,13 @@ double rays_per_second(const std::vector<photon::ray_t>& rays, Query&& query, st
     return double(rays.size()) / seconds_since(start);
 }
 
-// photon's BVH over a batch, in the form the other side answers (t, or -1 for a miss).
+// photon's BVH over a batch, in the form the other side answers (t, or -1 for a miss), through
+// the `shape` interface the tracer calls (the surface hit: t, point, normal).
 void cast_photon(const photon::mesh& m, const std::vector<photon::ray_t>& rays, std::vector<double>& t) {
     t.resize(rays.size());
     const double inf = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        const auto h = m.closest_hit(rays[i], 0.0, inf);
+        const auto h = m.intersect(rays[i], 0.0, inf);
         t[i] = h ? h->t : -1.0;
     }
 }

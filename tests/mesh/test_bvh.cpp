@@ -101,3 +101,56 @@ TEST_CASE("the BVH is a valid hierarchy", "[mesh][bvh]") {
     CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(m.size()));
     CHECK(m.tree().depth() < 40); // 5120 triangles: a balanced tree is ~10 deep
 }
+
+TEMPLATE_TEST_CASE("the wide BVH holds every triangle once, inside float boxes that contain it",
+                   "[mesh][bvh]", float, double) {
+    // Its boxes are the double boxes rounded outward to float: each triangle's vertices, in T,
+    // must lie inside (not only up to rounding) the float box of every node above its leaf, and
+    // every lane in use must be filled from lane 0 (the traversal stops at the first unused one).
+    using T = TestType;
+    const triangle_mesh<T> m(test::as<T>(test::bumpy_icosphere(4)));
+    const auto& nodes = m.wide_tree().nodes();
+    constexpr int width = std::remove_cvref_t<decltype(m.wide_tree())>::width;
+    REQUIRE(!nodes.empty());
+    std::vector<int> seen(m.size(), 0);
+    struct box {
+        vec3<T> lo, hi;
+    };
+    const T inf = std::numeric_limits<T>::infinity();
+    std::vector<std::pair<std::uint32_t, box>> stack{{0u, {vec3<T>(-inf), vec3<T>(inf)}}};
+    int outside = 0, unordered = 0;
+    while (!stack.empty()) {
+        const auto [i, parent] = stack.back();
+        stack.pop_back();
+        const auto& n = nodes[i];
+        bool ended = false;
+        for (int l = 0; l < width; ++l) {
+            const bool used = n.bounds[0][l] <= n.bounds[3][l];
+            if (!used) {
+                ended = true;
+                continue;
+            }
+            if (ended) ++unordered;
+            box b;
+            for (int a = 0; a < 3; ++a) {
+                b.lo[a] = T(n.bounds[a][l]);
+                b.hi[a] = T(n.bounds[a + 3][l]);
+            }
+            const auto inside = [&](const vec3<T>& p, const box& x) {
+                return glm::all(glm::greaterThanEqual(p, x.lo)) && glm::all(glm::lessThanEqual(p, x.hi));
+            };
+            if (n.count[l] > 0) {
+                for (std::uint32_t k = n.child[l]; k < n.child[l] + n.count[l]; ++k) {
+                    ++seen[k];
+                    for (const auto& v : {m.triangles()[k].v0, m.triangles()[k].v1, m.triangles()[k].v2})
+                        outside += !inside(v, b) + !inside(v, parent);
+                }
+            } else {
+                stack.emplace_back(n.child[l], b);
+            }
+        }
+    }
+    CHECK(outside == 0);
+    CHECK(unordered == 0);
+    CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(m.size()));
+}

@@ -96,3 +96,38 @@ TEST_CASE("an inside-out closed mesh is turned outward, degenerate faces are ski
     REQUIRE(h);
     CHECK(h->normal.z > 0.9);
 }
+
+TEMPLATE_TEST_CASE("find_pair finds what find finds on each triangle, bit for bit",
+                   "[mesh][triangle]", float, double) {
+    // The BVH's leaves and the brute-force loop test two triangles at a time (SSE2 lanes for
+    // double); the lanes must do find's arithmetic exactly. Random triangles and rays, a third of
+    // them aimed at an edge (where the edge functions are near 0) and t_max cutting some hits.
+    using T = TestType;
+    std::mt19937_64 rng(41);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
+    int hits = 0, differences = 0;
+    const auto same = [](const auto& a, const auto& b) {
+        if (bool(a) != bool(b)) return false;
+        return !a || (a->t == b->t && a->u == b->u && a->v == b->v && a->w == b->w && a->det == b->det);
+    };
+    for (int i = 0; i < 20000; ++i) {
+        basic_triangle<T> tri[2];
+        for (auto& t : tri)
+            t = {vec3<T>(dvec3(u(rng), u(rng), u(rng))), vec3<T>(dvec3(u(rng), u(rng), u(rng))),
+                 vec3<T>(dvec3(u(rng), u(rng), u(rng)))};
+        const auto& aim = tri[i % 2];
+        const T b = i % 3 == 0 ? T(0) : T(unit(rng)) * T(0.5);
+        const vec3<T> target = aim.v0 + T(unit(rng)) * T(0.5) * (aim.v1 - aim.v0) + b * (aim.v2 - aim.v0);
+        const vec3<T> o(dvec3(3.0 * u(rng), 3.0 * u(rng), 3.0 * u(rng)));
+        const watertight_ray<T> w(basic_ray<T>(o, target - o));
+        const T t_max = i % 5 == 0 ? T(0.7) : std::numeric_limits<T>::infinity();
+        std::optional<typename watertight_ray<T>::candidate> c0, c1;
+        w.find_pair(tri[0], tri[1], T(0), t_max, c0, c1);
+        const auto s0 = w.find(tri[0], T(0), t_max), s1 = w.find(tri[1], T(0), t_max);
+        hits += bool(s0) + bool(s1);
+        differences += !same(c0, s0) + !same(c1, s1);
+    }
+    INFO(hits << " hits of 40000 tests, seed 41");
+    CHECK(differences == 0);
+    CHECK(hits > 10000);
+}

@@ -128,6 +128,59 @@ public:
         return candidate{t, u, v, w, det};
     }
 
+    /// `find` on two triangles against the same t_max, the double lanes of one SSE2 register
+    /// doing exactly `find`'s operations in `find`'s order (so the same candidates, bit for bit,
+    /// where the compiler fuses no multiply-add: builds without -march), or `find` twice.
+    void find_pair(const basic_triangle<T>& t0, const basic_triangle<T>& t1, T t_min, T t_max,
+                   std::optional<candidate>& c0, std::optional<candidate>& c1) const noexcept {
+#if defined(__GNUC__)
+        if constexpr (std::is_same_v<T, double>) {
+            typedef double double2 __attribute__((vector_size(16)));
+            const T *pa0 = &t0.v0.x, *pb0 = &t0.v1.x, *pc0 = &t0.v2.x;
+            const T *pa1 = &t1.v0.x, *pb1 = &t1.v1.x, *pc1 = &t1.v2.x;
+            const double2 a0 = double2{pa0[kx_], pa1[kx_]} - o_[0];
+            const double2 a1 = double2{pa0[ky_], pa1[ky_]} - o_[1];
+            const double2 a2 = double2{pa0[kz_], pa1[kz_]} - o_[2];
+            const double2 b0 = double2{pb0[kx_], pb1[kx_]} - o_[0];
+            const double2 b1 = double2{pb0[ky_], pb1[ky_]} - o_[1];
+            const double2 b2 = double2{pb0[kz_], pb1[kz_]} - o_[2];
+            const double2 c0v = double2{pc0[kx_], pc1[kx_]} - o_[0];
+            const double2 c1v = double2{pc0[ky_], pc1[ky_]} - o_[1];
+            const double2 c2v = double2{pc0[kz_], pc1[kz_]} - o_[2];
+            const double2 ax = a0 - shear_x_ * a2, ay = a1 - shear_y_ * a2;
+            const double2 bx = b0 - shear_x_ * b2, by = b1 - shear_y_ * b2;
+            const double2 cx = c0v - shear_x_ * c2v, cy = c1v - shear_y_ * c2v;
+            const auto edge2 = [](double2 px, double2 py, double2 qx, double2 qy) {
+                const double2 pq = px * qy - py * qx;
+                const double2 qp = qx * py - qy * px;
+                return 0.5 * (pq - qp);
+            };
+            const double2 u = edge2(cx, cy, bx, by);
+            const double2 v = edge2(ax, ay, cx, cy);
+            const double2 w = edge2(bx, by, ax, ay);
+            const auto negative = (u < 0.0) | (v < 0.0) | (w < 0.0);
+            const auto positive = (u > 0.0) | (v > 0.0) | (w > 0.0);
+            const auto outside = negative & positive;
+            if (outside[0] && outside[1]) {
+                c0.reset();
+                c1.reset();
+                return;
+            }
+            const double2 det = u + v + w;
+            const double2 az = shear_z_ * a2, bz = shear_z_ * b2, cz = shear_z_ * c2v;
+            const double2 t = (u * az + v * bz + w * cz) / det;
+            const auto valid = ~outside & (det != 0.0) & (t > t_min) & (t < t_max);
+            if (valid[0]) c0 = candidate{t[0], u[0], v[0], w[0], det[0]};
+            else c0.reset();
+            if (valid[1]) c1 = candidate{t[1], u[1], v[1], w[1], det[1]};
+            else c1.reset();
+            return;
+        }
+#endif
+        c0 = find(t0, t_min, t_max);
+        c1 = find(t1, t_min, t_max);
+    }
+
     /// The hit of a candidate: its t, and the barycentrics as the scaled ones over their sum.
     [[nodiscard]] static triangle_hit<T> finish(const candidate& c) noexcept {
         return {c.t, {c.u / c.det, c.v / c.det, c.w / c.det}};

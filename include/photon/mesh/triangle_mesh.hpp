@@ -65,42 +65,25 @@ public:
     explicit triangle_mesh(const indexed_mesh<T>& mesh, const bvh_options& options = {})
         : data_(std::make_shared<const data>(mesh, options)) {}
 
-    /// The nearest hit with t_min < t < t_max, if any (the `photon::shape` interface).
+    /// The nearest hit with t_min < t < t_max, if any (the `photon::shape` interface). Reads only
+    /// the hit triangle (its normal is recomputed from it, as `normals()` holds it): no other
+    /// array is touched, which on a large mesh saves cache misses per ray.
     [[nodiscard]] std::optional<surface_hit<T>> intersect(const basic_ray<T>& ray, T t_min,
                                                           T t_max) const noexcept {
-        if (auto h = closest_hit(ray, t_min, t_max)) return static_cast<surface_hit<T>&>(*h);
-        return std::nullopt;
+        std::uint32_t index = 0;
+        const auto c = nearest(ray, t_min, t_max, index);
+        if (!c) return std::nullopt;
+        const triangle_type& tri = data_->triangles[index];
+        return surface_of(watertight_ray<T>::finish(*c), tri, unit_normal(tri));
     }
 
     /// The nearest hit with t_min < t < t_max through the BVH, with its face.
     [[nodiscard]] std::optional<mesh_hit<T>> closest_hit(const basic_ray<T>& ray, T t_min,
                                                          T t_max) const noexcept {
-        if (ray.direction() == vec3<T>(T(0))) return std::nullopt;
-        const data& d = *data_;
-        const watertight_ray<T> wray(ray);
-        std::optional<typename watertight_ray<T>::candidate> best;
-        std::uint32_t best_index = 0;
-        d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) {
-            for (std::uint32_t i = first; i < first + count; ++i) {
-                if (auto h = wray.find(d.triangles[i], t_min, t)) {
-                    t = h->t;
-                    best = h;
-                    best_index = i;
-                }
-            }
-            return t;
-        }, [&](std::uint32_t first, std::uint32_t count) {
-#if defined(__GNUC__)
-            // A leaf's triangles are the likeliest cache misses on a large mesh.
-            const char* p = reinterpret_cast<const char*>(d.triangles.data() + first);
-            for (std::size_t b = 0; b < count * sizeof(triangle_type); b += 64)
-                __builtin_prefetch(p + b);
-#else
-            (void)first, (void)count;
-#endif
-        });
-        if (!best) return std::nullopt;
-        return make_hit(watertight_ray<T>::finish(*best), best_index);
+        std::uint32_t index = 0;
+        const auto c = nearest(ray, t_min, t_max, index);
+        if (!c) return std::nullopt;
+        return make_hit(watertight_ray<T>::finish(*c), index);
     }
 
     /// The same query by testing every triangle in input order: the oracle for the BVH.
@@ -112,13 +95,8 @@ public:
         const watertight_ray<T> wray(ray);
         std::optional<typename watertight_ray<T>::candidate> best;
         std::uint32_t best_index = 0;
-        for (std::uint32_t i = 0; i < d.triangles.size(); ++i) {
-            if (auto h = wray.find(d.triangles[i], t_min, t_max)) {
-                t_max = h->t;
-                best = h;
-                best_index = i;
-            }
-        }
+        nearest_in(wray, 0, static_cast<std::uint32_t>(d.triangles.size()), t_min, t_max, best,
+                   best_index);
         if (!best) return std::nullopt;
         return make_hit(watertight_ray<T>::finish(*best), best_index);
     }
@@ -195,7 +173,7 @@ private:
                 const triangle_type tri{mesh.vertices[k[0]], mesh.vertices[k[1]],
                                         mesh.vertices[k[2]]};
                 triangles.push_back(tri);
-                normals.push_back(glm::normalize(tri.area_vector()));
+                normals.push_back(unit_normal(tri)); // what `intersect` recomputes
                 faces.push_back(kept_face[i]);
             }
         }
@@ -247,19 +225,84 @@ private:
         }
     };
 
-    mesh_hit<T> make_hit(const triangle_hit<T>& hit, std::uint32_t index) const noexcept {
-        const triangle_hit<T>* h = &hit;
+    // The nearest candidate through the BVH, and its index in `triangles()`.
+    std::optional<typename watertight_ray<T>::candidate> nearest(const basic_ray<T>& ray, T t_min,
+                                                                 T t_max,
+                                                                 std::uint32_t& index) const noexcept {
+        if (ray.direction() == vec3<T>(T(0))) return std::nullopt;
         const data& d = *data_;
-        mesh_hit<T> out;
-        out.t = h->t;
-        const triangle_type& tri = d.triangles[index];
-        out.point = h->point_on(tri);
-        out.normal = d.normals[index];
+        const watertight_ray<T> wray(ray);
+        std::optional<typename watertight_ray<T>::candidate> best;
+        d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) {
+            return nearest_in(wray, first, first + count, t_min, t, best, index);
+        }, [&](std::uint32_t first, std::uint32_t count) {
+#if defined(__GNUC__)
+            // A leaf's triangles are the likeliest cache misses on a large mesh.
+            const char* p = reinterpret_cast<const char*>(d.triangles.data() + first);
+            for (std::size_t b = 0; b < count * sizeof(triangle_type); b += 64)
+                __builtin_prefetch(p + b);
+#else
+            (void)first, (void)count;
+#endif
+        });
+        return best;
+    }
+
+    // The nearest of triangles [first, last) with t_min < t < t_max, two at a time, into best
+    // and index when nearer than t_max; returns the new t_max. Two at a time against the same
+    // t_max, then the second kept only if nearer than the first: what testing one after the
+    // other, lowering t_max, keeps.
+    T nearest_in(const watertight_ray<T>& wray, std::uint32_t first, std::uint32_t last, T t_min,
+                 T t_max, std::optional<typename watertight_ray<T>::candidate>& best,
+                 std::uint32_t& index) const noexcept {
+        const auto& tris = data_->triangles;
+        std::uint32_t i = first;
+        for (; i + 1 < last; i += 2) {
+            std::optional<typename watertight_ray<T>::candidate> h0, h1;
+            wray.find_pair(tris[i], tris[i + 1], t_min, t_max, h0, h1);
+            if (h0) {
+                t_max = h0->t;
+                best = h0;
+                index = i;
+            }
+            if (h1 && h1->t < t_max) {
+                t_max = h1->t;
+                best = h1;
+                index = i + 1;
+            }
+        }
+        if (i < last)
+            if (auto h = wray.find(tris[i], t_min, t_max)) {
+                t_max = h->t;
+                best = h;
+                index = i;
+            }
+        return t_max;
+    }
+
+    static vec3<T> unit_normal(const triangle_type& tri) noexcept {
+        return glm::normalize(tri.area_vector());
+    }
+
+    // The surface hit at h on tri with the given normal.
+    static surface_hit<T> surface_of(const triangle_hit<T>& h, const triangle_type& tri,
+                                     const vec3<T>& normal) noexcept {
+        surface_hit<T> out;
+        out.t = h.t;
+        out.point = h.point_on(tri);
+        out.normal = normal;
         // The point is a weighted sum of the vertices: rounded relative to their size, not its own.
         out.error_scale = std::fmax(max_abs_component(tri.v0),
                                     std::fmax(max_abs_component(tri.v1), max_abs_component(tri.v2)));
+        return out;
+    }
+
+    mesh_hit<T> make_hit(const triangle_hit<T>& h, std::uint32_t index) const noexcept {
+        const data& d = *data_;
+        mesh_hit<T> out;
+        static_cast<surface_hit<T>&>(out) = surface_of(h, d.triangles[index], d.normals[index]);
         out.face = d.faces[index];
-        out.barycentric = h->barycentric;
+        out.barycentric = h.barycentric;
         return out;
     }
 
