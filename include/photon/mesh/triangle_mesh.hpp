@@ -231,10 +231,13 @@ private:
                                                                  std::uint32_t& index) const noexcept {
         if (ray.direction() == vec3<T>(T(0))) return std::nullopt;
         const data& d = *data_;
-        const watertight_ray<T> wray(ray);
+        // The triangle test's per-ray part is made at the first leaf: most rays that miss the
+        // mesh never reach one, and its shear costs three divisions.
+        std::optional<watertight_ray<T>> wray;
         std::optional<typename watertight_ray<T>::candidate> best;
         d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) {
-            return nearest_in(wray, first, first + count, t_min, t, best, index);
+            if (!wray) wray.emplace(ray);
+            return nearest_in(*wray, first, first + count, t_min, t, best, index);
         }, [&](std::uint32_t first, std::uint32_t count) {
 #if defined(__GNUC__)
             // A leaf's triangles are the likeliest cache misses on a large mesh.

@@ -90,22 +90,18 @@ inline void store4(float* p, float4 v) noexcept {
 #endif
 
 /// v rounded to a float toward -inf (down) or +inf (up): the nearest float, stepped one ulp
-/// outward when that rounded the wrong way (by its bits, as std::nextafter would, but inline).
+/// outward when that rounded the wrong way (by its bits, as std::nextafter would, inline and
+/// without a branch on the common path: which way the rounding went is unpredictable).
 template <std::floating_point T>
 [[nodiscard]] inline float round_to_float(T v, bool down) noexcept {
-    float f = static_cast<float>(v);
-    if (down ? T(f) > v : T(f) < v) {
-        // One ulp toward -inf (down) or +inf: f is finite here (an infinity never rounds the
-        // wrong way) and not both directions at zero (0 > v means v < 0: f = -0 or 0 steps to
-        // -denorm_min; 0 < v steps to +denorm_min).
-        auto bits = std::bit_cast<std::uint32_t>(f);
-        const bool negative = (bits >> 31) != 0;
-        if ((bits & 0x7fffffffu) == 0) bits = down ? 0x80000001u : 0x00000001u;
-        else if (negative == down) ++bits; // away from zero
-        else --bits;                        // toward zero
-        f = std::bit_cast<float>(bits);
-    }
-    return f;
+    const float f = static_cast<float>(v);
+    const bool wrong = down ? T(f) > v : T(f) < v; // f is then finite: infinities never are
+    const auto bits = std::bit_cast<std::uint32_t>(f);
+    if ((bits & 0x7fffffffu) == 0) // +-0: the step crosses zero (rare)
+        return wrong ? std::bit_cast<float>(down ? 0x80000001u : 0x00000001u) : f;
+    // Away from zero when the sign matches the direction (negative and down, positive and up).
+    const std::uint32_t away = ((bits >> 31) != 0) == down ? 1u : 0xffffffffu;
+    return std::bit_cast<float>(bits + (wrong ? away : 0u));
 }
 
 } // namespace detail
