@@ -240,7 +240,9 @@ private:
             return nearest_in(*wray, first, first + count, t_min, t, best, index);
         }, [&](std::uint32_t first, std::uint32_t count) {
 #if defined(__GNUC__)
-            // A leaf's triangles are the likeliest cache misses on a large mesh.
+            // A leaf's triangles are the likeliest cache misses on a large mesh (beyond a
+            // core's L2 cache; on a smaller one the prefetches would only cost instructions).
+            if (d.triangles.size() * sizeof(triangle_type) <= (std::size_t(512) << 10)) return;
             const char* p = reinterpret_cast<const char*>(d.triangles.data() + first);
             for (std::size_t b = 0; b < count * sizeof(triangle_type); b += 64)
                 __builtin_prefetch(p + b);

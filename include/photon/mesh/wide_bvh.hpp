@@ -146,6 +146,7 @@ public:
         }
         ranges_.clear();
         ranges_.shrink_to_fit();
+        large_ = nodes_.size() * sizeof(node) > (std::size_t(256) << 10);
     }
 
     /// The nodes, root first (empty for an empty tree).
@@ -167,9 +168,10 @@ public:
             const auto l = static_cast<std::size_t>(lane);
             if (n.count[l] > 0) {
                 prefetch(n.child[l], n.count[l]);
-            } else {
+            } else if (large_) {
 #if defined(__GNUC__)
-                // The child's node is likely visited soon: start loading its cache lines.
+                // The child's node is likely visited soon: start loading its cache lines (only
+                // for trees larger than a core's L2 cache, where the loads miss).
                 const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
                 for (std::size_t b = 0; b < sizeof(node); b += 64) __builtin_prefetch(p + b);
 #endif
@@ -362,6 +364,7 @@ private:
     }
 
     std::uint32_t merge_ = 4;
+    bool large_ = false; // the nodes exceed 256 KB: prefetch them
     std::vector<range> ranges_; // only while collapsing
     std::vector<node> nodes_;
 };
