@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// `triangle_mesh<T>`: a `photon::shape` made of triangles, intersected through a binned-SAH BVH
-/// (built once, when the mesh is made) with the watertight ray-triangle test.
+/// (built once, when the mesh is made, then collapsed to the 8-wide float-box tree of
+/// wide_bvh.hpp that rays traverse) with the watertight ray-triangle test, two triangles at a time.
 ///
 /// Normals are geometric, the normal of the hit triangle, never interpolated from the vertices.
 /// The tracer decides entering or leaving a transparent object from the sign of u.N, and a closed
