@@ -214,9 +214,9 @@ int main(int argc, char** argv) {
         std::vector<double> exact;
         exact.reserve(rays.size());
         for (const auto& r : rays) exact.push_back(exact_t(m, r));
-        rows.push_back(measure("photon BVH, double (photon::mesh)", set, rays, exact,
+        rows.push_back(measure("photon BVH double (photon::mesh)", set, rays, exact,
                                [&](const auto& r, auto& t) { cast_with(m, r, t); }));
-        rows.push_back(measure("photon BVH, float (triangle_mesh<float>)", set, rays, exact,
+        rows.push_back(measure("photon BVH float (triangle_mesh<float>)", set, rays, exact,
                                [&](const auto& r, auto& t) { cast_with(m_f, r, t); }));
         for (const auto* side : {embree.get(), embree_robust.get()})
             if (side)

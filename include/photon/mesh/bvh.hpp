@@ -21,7 +21,7 @@ namespace photon {
 /// How the BVH is built.
 struct bvh_options {
     int bins = 16;                  ///< slabs per axis in the binned SAH
-    double traversal_cost = 2.0;    ///< cost of one inner node, in units of one primitive test
+    double traversal_cost = 2.0;    ///< cost of one inner node, in units of one primitive test (2: leaves of ~3; 1 to 5 measured alike)
     std::uint32_t max_leaf_size = 8; ///< larger nodes are always split when they can be
     int max_depth = 60;             ///< the traversal stack holds 64 entries
 };
