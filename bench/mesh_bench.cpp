@@ -114,7 +114,7 @@ void run(const std::string& name, const photon::indexed_mesh<double>& input) {
     const double bvh = double(rays.size()) / photon_s[1];
     const std::size_t hits = static_cast<std::size_t>(
         std::count_if(t_photon.begin(), t_photon.end(), [](double t) { return t >= 0.0; }));
-    char side[96] = "-";
+    char side[96] = "- | - | - | -";
     if (other) {
         // Agreement: rays both hit or both miss, and the median relative difference of t.
         std::size_t agree = 0;
