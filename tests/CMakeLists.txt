@@ -20,7 +20,7 @@ function(photon_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}/" PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir layout math random scene trace store map io examples conformance check)
+foreach(dir layout math random scene trace store map io render examples conformance check)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
