@@ -1,0 +1,249 @@
+// The photon-map renderer against closed forms:
+// - the closed diffuse sphere (rendering-notes, "References"): every pixel of a camera inside sees
+//   L = rho Phi / (4 pi^2 R^2 (1 - rho)); the direct term alone rho Phi / (4 pi^2 R^2) exactly;
+// - a directly lit plane (nothing else in the scene, so no indirect light): I cos / d^2 rho / pi;
+// - the same image bits on 1, 2 and 3 threads (cornell-glass: caustic, gathering, glass).
+#include <photon/render/photon_map_renderer.hpp>
+#include <photon/scene/build.hpp>
+#include <photon/scene/parser.hpp>
+#include <photon/scene/plane.hpp>
+#include <photon/scene/scene.hpp>
+#include <photon/scene/sphere.hpp>
+#include <photon/stats/distributions.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+using namespace photon;
+using scene_t = scene<sphere, plane>;
+
+namespace {
+
+material diffuse_material(std::string name, dvec3 rho) {
+    material m;
+    m.name = std::move(name);
+    m.diffuse = rho;
+    m.specular = dvec3(0.0);
+    return m;
+}
+
+/// Radius-1 sphere about the origin, albedo rho, a light of power phi at its centre, and a camera
+/// inside looking through the image plane z = 0 (its whole film sees the sphere).
+scene_t closed_sphere(double rho, double phi) {
+    scene_t s;
+    s.add(sphere{{0, 0, 0}, 1.0}, s.add_material(diffuse_material("wall", dvec3(rho))), "room", "sphere");
+    s.add_light({"lamp", {0, 0, 0}, dvec3(phi)});
+    camera c;
+    c.width = 32;
+    c.height = 24;
+    c.world_width = 0.4;
+    c.world_height = 0.3;
+    c.viewpoint = {0.1, 0.1, 0.5};
+    s.set_camera(c);
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("closed sphere: the direct term alone is rho Phi / (4 pi^2 R^2) at every pixel", "[render][closed-form]") {
+    for (const double rho : {0.25, 0.5, 0.8}) {
+        const scene_t s = closed_sphere(rho, 3.0);
+        photon_map_options o;
+        o.caustics = o.indirect = false;
+        const render_options shared;
+        const render_maps maps = build_render_maps(s, o, shared);
+        const film f = photon_map_renderer(s, maps, o).render(*s.view(), shared);
+        const double expected = rho * 3.0 / (4.0 * std::numbers::pi * std::numbers::pi);
+        for (const dvec3& p : f.pixels())
+            for (int c = 0; c < 3; ++c) REQUIRE(p[c] == Approx(expected).epsilon(1e-12));
+    }
+}
+
+// The full estimate. The deposits of the closed diffuse sphere are independent and uniform on it:
+// the first from the centre, every next one by a cosine-weighted ray from a point of the sphere,
+// whose end is uniform over the sphere whatever the start. With N deposits of power P = Phi / M
+// (M photons emitted, M ~ N (1 - rho)), the box estimate at a point from its k nearest is
+// (rho / pi) k P / (A U), U the area fraction of the k-th nearest's cap (a chord-distance cap of a
+// sphere has area exactly pi r^2, Archimedes, so there is no curvature bias). U ~ Beta(k, N - k + 1),
+// so E[1/U] = N / (k - 1) and Var[1/U] / E[1/U]^2 = (N - 1)(k - 1) / (N (k - 2)) - 1 ~ 1 / (k - 2):
+//   E[estimate] = L k / (k - 1),   L = rho Phi / (4 pi^2 R^2 (1 - rho)),
+// plus the emitted count's relative variance rho (1 - rho) / N. A pixel's indirect term is rho times
+// a mean of estimates (gathered, or the preview's one at the hit from the (rho N) deposits of
+// bounce >= 1); whatever their correlation, the standard deviation of a mean is at most the
+// largest one's (Minkowski), so each pixel must lie within z sigma of
+//   L_d + rho L k / (k - 1),  sigma = rho L k / (k - 1) sqrt(var_U + rho (1 - rho) / N).
+// z: two-sided normal level 1e-4 per pixel (768 pixels x 3 albedos x 2 sizes x 2 modes: family-wise
+// < 0.5, much less since sigma is an upper bound). k grows as sqrt(N) (Jensen's consistency rule),
+// so the bound shrinks with photons. A preview that double-counts the direct light (reading the
+// whole global map on top of the shadow rays: + rho L_d) sits 7.4 sigma (N = 1e4) and 10.5 sigma
+// (N = 4e4) off at rho = 0.25: the next test shows it rejected. (The k / (k - 1) factor itself,
+// 0.5 to 1 percent, is below what these sizes resolve; it is kept in the expected value.)
+namespace {
+/// The two-sided normal quantile z with 2 P(Z > z) = level (bisection).
+double two_sided_z(double level) {
+    double lo = 0.0, hi = 40.0;
+    while (hi - lo > 1e-12) {
+        const double m = (lo + hi) / 2.0;
+        (2.0 * stats::normal_survival(m) > level ? lo : hi) = m;
+    }
+    return lo;
+}
+} // namespace
+
+TEST_CASE("closed sphere: every pixel within the estimate's bias and spread of the closed form", "[render][closed-form]") {
+    const double z = two_sided_z(1e-4);
+    const double phi = 2.0;
+    for (const double rho : {0.25, 0.5, 0.8})
+        for (const std::size_t n : {std::size_t(10'000), std::size_t(40'000)})
+            for (const int gather : {0, 8}) {
+                const std::size_t k = n == 10'000 ? 100 : 200;
+                const scene_t s = closed_sphere(rho, phi);
+                photon_map_options o;
+                o.global_photons = n;
+                o.caustic_photons = 0;
+                o.k = k;
+                o.max_radius = std::numeric_limits<double>::infinity();
+                o.filter = filter_kind::box;
+                o.gather_rays = gather;
+                render_options shared;
+                shared.samples_per_pixel = 1;
+                shared.seed = 11;
+                shared.threads = 2;
+                INFO("rho " << rho << ", N " << n << ", k " << k << ", gather rays " << gather << ", seed 11");
+                const render_maps maps = build_render_maps(s, o, shared);
+                const double pi2 = std::numbers::pi * std::numbers::pi;
+                const double l_direct = rho * phi / (4.0 * pi2);
+                const double l_total = l_direct / (1.0 - rho);
+                const double kk = double(k);
+                // The preview reads ~rho N deposits; use the smaller N in var_U (the larger spread).
+                const double n_used = gather == 0 ? double(maps.indirect.size()) : double(n);
+                const double var_u = (n_used - 1.0) * (kk - 1.0) / (n_used * (kk - 2.0)) - 1.0;
+                const double mean_indirect = rho * l_total * kk / (kk - 1.0);
+                const double sigma = mean_indirect * std::sqrt(var_u + rho * (1.0 - rho) / double(n));
+                const film f = photon_map_renderer(s, maps, o).render(*s.view(), shared);
+                double worst = 0;
+                for (const dvec3& p : f.pixels()) worst = std::max(worst, std::fabs(p.x - (l_direct + mean_indirect)));
+                INFO("closed form L " << l_total << ", expected pixel " << l_direct + mean_indirect << ", sigma bound "
+                                      << sigma << ", worst pixel off by " << worst / sigma << " sigma (z " << z << ")");
+                CHECK(worst <= z * sigma);
+                CHECK(std::fabs(f.mean().x - (l_direct + mean_indirect)) <= z * sigma);
+            }
+}
+
+// A diffuse floor alone under a point light: photons leave after one bounce, gather rays escape,
+// so the image is the direct light I cos / d^2 rho / pi at each ray's floor point, 0 past the
+// horizon. The reference pixel value is the same closed form integrated over the pixel's square
+// (a 32 x 32 midpoint grid); the render's 16 jittered samples must fall within z = 5 standard
+// errors (the grid's spread of the closed form over the square / 4) plus the grid's own error bound
+// (half the closed form's range over the square / 32).
+TEST_CASE("closed sphere: the bound rejects a preview that reads the direct photons twice", "[render][closed-form]") {
+    const double z = two_sided_z(1e-4);
+    const double rho = 0.25, phi = 2.0;
+    const std::size_t n = 10'000, k = 100;
+    const scene_t s = closed_sphere(rho, phi);
+    photon_map_options o;
+    o.global_photons = n;
+    o.caustic_photons = 0;
+    o.k = k;
+    o.max_radius = std::numeric_limits<double>::infinity();
+    o.filter = filter_kind::box;
+    o.gather_rays = 0;
+    render_options shared;
+    shared.samples_per_pixel = 1;
+    shared.seed = 11;
+    INFO("rho 0.25, N 1e4, k 100, preview, seed 11");
+    render_maps maps = build_render_maps(s, o, shared);
+    maps.indirect = photon_map(maps.global.deposits()); // the mistake: direct photons kept
+    const film f = photon_map_renderer(s, maps, o).render(*s.view(), shared);
+    const double l_direct = rho * phi / (4.0 * std::numbers::pi * std::numbers::pi);
+    const double l_total = l_direct / (1.0 - rho);
+    const double kk = double(k), nn = double(n);
+    const double mean_indirect = rho * l_total * kk / (kk - 1.0);
+    const double sigma = mean_indirect * std::sqrt((nn - 1.0) * (kk - 1.0) / (nn * (kk - 2.0)) - 1.0 + rho * (1.0 - rho) / nn);
+    std::size_t rejected = 0;
+    for (const dvec3& p : f.pixels()) rejected += std::fabs(p.x - (l_direct + mean_indirect)) > z * sigma;
+    INFO(rejected << " of " << f.size() << " pixels outside the bound");
+    CHECK(rejected > f.size() / 2);
+}
+
+TEST_CASE("a directly lit plane: I cos / d^2 rho / pi at every pixel", "[render][closed-form]") {
+    scene_t s;
+    const double rho = 0.6;
+    const dvec3 light_at(4.0, 2.0, -3.0);
+    const double phi = 5.0;
+    s.add(plane::through({0, 0, 0}, {0, 1, 0}), s.add_material(diffuse_material("floor", dvec3(rho))), "floor", "plane");
+    s.add_light({"lamp", light_at, dvec3(phi)});
+    camera c;
+    c.width = 32;
+    c.height = 24;
+    s.set_camera(c);
+    photon_map_options o;
+    o.global_photons = 10'000;
+    o.gather_rays = 4;
+    render_options shared;
+    shared.samples_per_pixel = 16;
+    shared.seed = 5;
+    INFO("seed 5");
+    const render_maps maps = build_render_maps(s, o, shared);
+    const film f = photon_map_renderer(s, maps, o).render(c, shared);
+    const auto closed_form = [&](const ray_t& r) {
+        if (!(r.direction().y < 0.0)) return 0.0;
+        const double t = -r.origin().y / r.direction().y;
+        const dvec3 x = r.origin() + t * r.direction();
+        const dvec3 to = light_at - x;
+        const double d2 = glm::dot(to, to);
+        return phi / (4.0 * std::numbers::pi) * (to.y / std::sqrt(d2)) / d2 * rho / std::numbers::pi;
+    };
+    int lit = 0;
+    for (int j = 0; j < c.height; ++j)
+        for (int i = 0; i < c.width; ++i) {
+            double sum = 0, sum2 = 0, lo = 1e300, hi = -1e300;
+            constexpr int g = 32;
+            for (int a = 0; a < g; ++a)
+                for (int b = 0; b < g; ++b) {
+                    const double v = closed_form(c.pixel_ray(i, j, (a + 0.5) / g, (b + 0.5) / g));
+                    sum += v;
+                    sum2 += v * v;
+                    lo = std::min(lo, v);
+                    hi = std::max(hi, v);
+                }
+            const double mean = sum / (g * g);
+            const double sd = std::sqrt(std::max(0.0, sum2 / (g * g) - mean * mean));
+            const double tolerance = 5.0 * sd / 4.0 + (hi - lo) / (2.0 * g) + 1e-12 * hi;
+            lit += mean > 0;
+            INFO("pixel (" << i << ", " << j << "): reference " << mean << ", tolerance " << tolerance);
+            REQUIRE(std::fabs(f.at_camera(i, j).x - mean) <= tolerance);
+        }
+    CHECK(lit > c.width * c.height / 4); // the floor fills a good part of the picture
+}
+
+TEST_CASE("cornell-glass: the same image bits for 1, 2 and 3 threads", "[render][threads]") {
+    const auto description = read_scene_file(std::string(PHOTON_SCENES_DIR) + "/cornell-glass.txt");
+    const auto s = make_scene<scene_t>(description);
+    photon_map_options o;
+    o.caustic_photons = 5'000;
+    o.global_photons = 5'000;
+    o.k = 30;
+    o.gather_rays = 4;
+    render_options shared;
+    shared.width = 32;
+    shared.height = 24;
+    shared.samples_per_pixel = 2;
+    shared.seed = 3;
+    shared.threads = 1;
+    INFO("seed 3");
+    const render_maps maps1 = build_render_maps(s, o, shared);
+    const film one = photon_map_renderer(s, maps1, o).render(*s.view(), shared);
+    CHECK(one.mean().x > 0.0);
+    for (unsigned t : {2u, 3u}) {
+        shared.threads = t;
+        const render_maps maps = build_render_maps(s, o, shared);
+        CHECK(maps.caustic.deposits() == maps1.caustic.deposits());
+        CHECK(maps.global.deposits() == maps1.global.deposits());
+        CHECK(photon_map_renderer(s, maps, o).render(*s.view(), shared) == one);
+    }
+}
