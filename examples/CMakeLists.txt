@@ -20,3 +20,10 @@ target_link_libraries(photon-minimal PRIVATE photon::photon photon_warnings)
 
 add_executable(photon-maps photon_maps.cpp)
 target_link_libraries(photon-maps PRIVATE photon::photon photon_example_support photon_warnings)
+
+add_executable(photon-render photon_render.cpp)
+target_link_libraries(photon-render PRIVATE photon::photon photon_example_support photon_warnings)
+if(PHOTON_WITH_OPENEXR)
+  target_link_libraries(photon-render PRIVATE photon::openexr)
+  target_compile_definitions(photon-render PRIVATE PHOTON_RENDER_WITH_OPENEXR=1)
+endif()

@@ -1,0 +1,246 @@
+// photon-render: an image of a scene from Jensen's photon maps (render/photon_map_renderer.hpp).
+// Reads a scene, shoots the caustic and global maps, renders the camera's film (direct light by
+// shadow rays, caustics from the caustic map, indirect light by final gathering over the global
+// map, or --preview: the global map read at the hit), and writes FILE: a linear HDR image, OpenEXR
+// (.exr, 32-bit float RGB) when built with OpenEXR, else PFM (.pfm; either name picks the format),
+// plus FILE with the extension .png: the image scaled by 2^exposure and sRGB-encoded (--exposure;
+// auto maps the mean luminance of the lit pixels to 0.18). Prints the time of each stage; shows a
+// progress bar on a terminal.
+// Every argument is checked before any work; nothing is written on failure and never half a file
+// (io/output_files.hpp). Exit status: 0 done, 2 bad scene or argument, 1 any other failure.
+#include <photon/core/progress.hpp>
+#include <photon/io/hdr_image.hpp>
+#include <photon/io/output_files.hpp>
+#include <photon/photon.hpp>
+#include <photon/render/photon_map_renderer.hpp>
+#ifdef PHOTON_RENDER_WITH_OPENEXR
+#include <photon/io/exr_image.hpp>
+#endif
+
+#include <CLI/CLI.hpp>
+#include <stb_image_write.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h> // isatty
+
+namespace {
+
+using scene_type = photon::scene<photon::sphere, photon::plane>;
+using clock_type = std::chrono::steady_clock;
+
+#ifdef PHOTON_RENDER_WITH_OPENEXR
+constexpr bool with_exr = true;
+#else
+constexpr bool with_exr = false;
+#endif
+
+struct settings {
+    std::string scene;
+    std::string out = with_exr ? "render.exr" : "render.pfm";
+    std::string method = "photon-map";
+    std::string filter = "cone";
+    std::string exposure = "auto";
+    bool preview = false;
+    bool lenient = false;
+    bool progress = true;
+    int width = 0, height = 0;
+    photon::photon_map_options map;
+    photon::render_options shared;
+};
+
+/// A bad argument: exit 2 before any work.
+struct bad_argument : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+std::string png_bytes(const photon::raster& image) {
+    std::string bytes;
+    const auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
+    };
+    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(), image.width * 3))
+        throw std::runtime_error("cannot encode a PNG picture");
+    return bytes;
+}
+
+/// Refuses an output path that cannot be written, by writing and removing a probe beside it.
+void check_writable(const std::filesystem::path& target, const char* option) {
+    std::error_code e;
+    if (std::filesystem::is_directory(target, e))
+        throw bad_argument(std::string(option) + ": " + target.string() + " is a folder");
+    std::filesystem::path probe = target;
+    probe += ".partial";
+    {
+        std::ofstream f(probe, std::ios::binary);
+        if (!f) throw bad_argument(std::string(option) + ": cannot write " + target.string());
+    }
+    std::filesystem::remove(probe, e);
+}
+
+double seconds_since(clock_type::time_point start) {
+    return std::chrono::duration<double>(clock_type::now() - start).count();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    settings how;
+    CLI::App app{"Renders a scene from Jensen's photon maps and writes a linear HDR image (EXR or PFM) and a PNG."};
+    app.add_option("scene", how.scene, "scene file (e.g. scenes/cornell-glass.txt)")->required();
+    app.add_option("--out", how.out,
+                   with_exr ? "HDR image: .exr (OpenEXR, float RGB) or .pfm; a .png beside it"
+                            : "HDR image: .pfm (this build has no OpenEXR); a .png beside it")
+        ->capture_default_str();
+    app.add_option("--method", how.method, "photon-map (Jensen's two passes) or light-trace (a reference)")
+        ->check(CLI::IsMember({"photon-map", "light-trace"}))
+        ->capture_default_str();
+    constexpr std::size_t most_photons = 1'000'000'000;
+    app.add_option("--caustic", how.map.caustic_photons, "caustic map deposits")
+        ->check(CLI::Range(std::size_t(0), most_photons))
+        ->capture_default_str();
+    app.add_option("--global", how.map.global_photons, "global map deposits")
+        ->check(CLI::Range(std::size_t(1), most_photons))
+        ->capture_default_str();
+    app.add_option("--k", how.map.k, "deposits each radiance estimate gathers")
+        ->check(CLI::Range(std::size_t(1), std::size_t(100'000)))
+        ->capture_default_str();
+    app.add_option("--max-radius", how.map.max_radius, "largest gathering radius r_max (scene units)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--filter", how.filter, "density filter: box, cone (Jensen's, k_c 1.1) or simpson")
+        ->check(CLI::IsMember({"box", "cone", "simpson"}))
+        ->capture_default_str();
+    app.add_option("--gather", how.map.gather_rays, "final-gathering rays at each first diffuse hit")
+        ->check(CLI::Range(1, 100'000))
+        ->capture_default_str();
+    app.add_flag("--preview", how.preview, "read the global map at the hit instead of gathering (fast, blotchy)");
+    app.add_option("--spp", how.shared.samples_per_pixel, "jittered camera rays a pixel")
+        ->check(CLI::Range(1, 1'000'000))
+        ->capture_default_str();
+    app.add_option("--depth", how.map.max_depth, "mirror and glass events followed from the camera")
+        ->check(CLI::Range(0, 1000))
+        ->capture_default_str();
+    app.add_option("--max-bounce", how.map.max_bounce, "photon paths end after this many events")
+        ->check(CLI::Range(0, 100'000))
+        ->capture_default_str();
+    app.add_option("--width", how.width, "film width (default: the camera's pixeldim)")->check(CLI::Range(2, 16384));
+    app.add_option("--height", how.height, "film height (default: the camera's pixeldim)")->check(CLI::Range(2, 16384));
+    app.add_option("--exposure", how.exposure, "PNG exposure in stops, or auto (mean lit luminance to 0.18)")
+        ->capture_default_str();
+    app.add_option("--seed", how.shared.seed, "random seed")->capture_default_str();
+    how.shared.threads = photon::hardware_threads();
+    app.add_option("--threads", how.shared.threads, "threads (0: all cores); the image does not depend on it")
+        ->check(CLI::Range(0u, 4096u))
+        ->capture_default_str();
+    app.add_flag("--lenient", how.lenient, "skip unknown words in the scene with a warning");
+    app.add_flag("--no-progress", [&how](std::int64_t) { how.progress = false; },
+                 "no progress bar (it is shown on a terminal only, after a second)");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int status = app.exit(e);
+        return status == 0 ? 0 : 2;
+    }
+    try {
+        // ---- every argument, before any work ----
+        if (how.method == "light-trace")
+            throw bad_argument("--method light-trace: not in this build yet (the light tracer is on its own branch)");
+        how.map.filter = *photon::parse_filter(how.filter);
+        if (how.preview) how.map.gather_rays = 0;
+        how.shared.width = how.width;
+        how.shared.height = how.height;
+        double stops = 0.0;
+        const bool auto_exposure = how.exposure == "auto";
+        if (!auto_exposure) {
+            try {
+                std::size_t used = 0;
+                stops = std::stod(how.exposure, &used);
+                if (used != how.exposure.size() || !std::isfinite(stops)) throw std::invalid_argument("");
+            } catch (const std::exception&) {
+                throw bad_argument("--exposure: expected a number of stops or auto, got '" + how.exposure + "'");
+            }
+        }
+        const std::filesystem::path hdr_path(how.out);
+        const std::string extension = hdr_path.extension().string();
+        if (extension != ".pfm" && !(with_exr && extension == ".exr"))
+            throw bad_argument("--out: " + how.out + ": the name must end in " + (with_exr ? ".exr or .pfm" : ".pfm (this build has no OpenEXR)"));
+        std::filesystem::path png_path = hdr_path;
+        png_path.replace_extension(".png");
+        if (auto bad = photon::check(how.map)) throw bad_argument(*bad);
+
+        auto start = clock_type::now();
+        const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
+        for (const auto& w : description.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        const auto scene = photon::make_scene<scene_type>(description);
+        for (const auto& w : photon::energy_warnings(scene.materials())) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        if (scene.lights().empty())
+            throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: the image would be black");
+        if (auto bad = photon::check_lights(scene.lights().size())) throw photon::parse_error({how.scene, 0, 0}, *bad);
+        if (!scene.view()) std::printf("note: the scene has no camera; using the default one\n");
+        const photon::camera view = photon::film_camera(scene.view().value_or(photon::camera{}), how.shared);
+        if (auto bad = photon::check(how.shared, view)) throw bad_argument(*bad);
+        check_writable(hdr_path, "--out");
+        check_writable(png_path, "--out (its .png)");
+        std::printf("scene    %s read in %.3f s; film %d x %d, %d samples a pixel, %u thread%s, seed %llu\n",
+                    how.scene.c_str(), seconds_since(start), view.width, view.height, how.shared.samples_per_pixel,
+                    how.shared.threads == 0 ? photon::hardware_threads() : how.shared.threads,
+                    how.shared.threads == 1 ? "" : "s", static_cast<unsigned long long>(how.shared.seed));
+
+        // ---- photon maps ----
+        start = clock_type::now();
+        const photon::render_maps maps = photon::build_render_maps(scene, how.map, how.shared);
+        for (const photon::pass_stats* s : {&maps.caustic_stats, &maps.global_stats}) {
+            const char* kind = s->kind == photon::photon_kind::caustic ? "caustic" : "global";
+            if (s->skipped) std::printf("%-8s skipped: %s\n", kind, s->note.c_str());
+            else
+                std::printf("%-8s %zu deposits from %llu photons\n", kind, s->stored,
+                            static_cast<unsigned long long>(s->emitted));
+            if (s->gave_up) std::printf("%-8s warning: %s\n", "", s->note.c_str());
+        }
+        std::printf("maps     shot and built in %.3f s (k %zu, r_max %g, filter %s)\n", seconds_since(start),
+                    how.map.k, how.map.max_radius, how.filter.c_str());
+
+        // ---- render ----
+        start = clock_type::now();
+        photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
+        how.shared.progress = [&bar](double fraction) { bar.update("render", fraction); };
+        const photon::film film = photon::photon_map_renderer(scene, maps, how.map).render(view, how.shared);
+        bar.finish();
+        std::printf("render   %s in %.3f s\n",
+                    how.map.gather_rays == 0 ? "preview (global map at the hit)"
+                                             : ("final gathering, " + std::to_string(how.map.gather_rays) + " rays").c_str(),
+                    seconds_since(start));
+
+        // ---- write, all or nothing ----
+        start = clock_type::now();
+        const photon::hdr_image image{film.width(), film.height(), film.pixels()};
+        if (auto_exposure) stops = photon::auto_exposure(image);
+        photon::output_files files;
+#ifdef PHOTON_RENDER_WITH_OPENEXR
+        files.write(hdr_path, extension == ".exr" ? photon::exr_bytes(image) : photon::pfm_bytes(image));
+#else
+        files.write(hdr_path, photon::pfm_bytes(image));
+#endif
+        files.write(png_path, png_bytes(photon::tone_map(image, stops)));
+        files.commit();
+        const photon::dvec3 mean = film.mean();
+        std::printf("wrote    %s (linear radiance, W sr^-1 m^-2; mean %.6g %.6g %.6g) and %s (exposure %+.3g stops%s, "
+                    "sRGB) in %.3f s\n",
+                    hdr_path.string().c_str(), mean.x, mean.y, mean.z, png_path.string().c_str(), stops,
+                    auto_exposure ? ", auto" : "", seconds_since(start));
+        return 0;
+    } catch (const bad_argument& e) {
+        std::fprintf(stderr, "photon-render: %s\n", e.what());
+        return 2;
+    } catch (const photon::parse_error& e) {
+        std::fprintf(stderr, "photon-render: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "photon-render: %s\n", e.what());
+        return 1;
+    }
+}
