@@ -11,6 +11,8 @@
 #include <photon/scene/sphere.hpp>
 #include <photon/stats/distributions.hpp>
 
+#include "knn_bounds.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -65,37 +67,38 @@ TEST_CASE("closed sphere: the direct term alone is rho Phi / (4 pi^2 R^2) at eve
 
 // The full estimate. The deposits of the closed diffuse sphere are independent and uniform on it:
 // the first from the centre, every next one by a cosine-weighted ray from a point of the sphere,
-// whose end is uniform over the sphere whatever the start. With N deposits of power P = Phi / M
-// (M photons emitted, M ~ N (1 - rho)), the box estimate at a point from its k nearest is
-// (rho / pi) k P / (A U), U the area fraction of the k-th nearest's cap (a chord-distance cap of a
-// sphere has area exactly pi r^2, Archimedes, so there is no curvature bias). U ~ Beta(k, N - k + 1),
-// so E[1/U] = N / (k - 1) and Var[1/U] / E[1/U]^2 = (N - 1)(k - 1) / (N (k - 2)) - 1 ~ 1 / (k - 2):
-//   E[estimate] = L k / (k - 1),   L = rho Phi / (4 pi^2 R^2 (1 - rho)),
-// plus the emitted count's relative variance rho (1 - rho) / N. A pixel's indirect term is rho times
-// a mean of estimates (gathered, or the preview's one at the hit from the (rho N) deposits of
-// bounce >= 1); whatever their correlation, the standard deviation of a mean is at most the
-// largest one's (Minkowski), so each pixel must lie within z sigma of
-//   L_d + rho L k / (k - 1),  sigma = rho L k / (k - 1) sqrt(var_U + rho (1 - rho) / N).
-// z: two-sided normal level 1e-4 per pixel (768 pixels x 3 albedos x 2 sizes x 2 modes: family-wise
-// < 0.5, much less since sigma is an upper bound). k grows as sqrt(N) (Jensen's consistency rule),
-// so the bound shrinks with photons. A preview that double-counts the direct light (reading the
-// whole global map on top of the shadow rays: + rho L_d) sits 7.4 sigma (N = 1e4) and 10.5 sigma
-// (N = 4e4) off at rho = 0.25: the next test shows it rejected. (The k / (k - 1) factor itself,
-// 0.5 to 1 percent, is below what these sizes resolve; it is kept in the expected value.)
+// whose end is uniform over the sphere whatever the start (cos cos / (pi d^2) = 1 / (4 pi R^2)).
+// Every deposit has power P = Phi / M (M photons emitted, the pass reports it; gray albedo: each
+// bounce's weight rho / P_d is 1). The box estimate from the k nearest of the N deposits a map
+// holds is (rho / pi) k P / (A U), U the area fraction of the k-th nearest's cap (a cap of chord
+// radius r has area exactly pi r^2, Archimedes: no curvature bias), and U ~ Beta(k, N - k + 1)
+// (knn_bounds.hpp). So its mean is L k / (k - 1) (E[1/U] = N / (k - 1)), its relative variance
+// ~ 1 / (k - 2), and it lies in knn_estimate_interval with probability 1 - 2 alpha'.
+// A pixel's indirect term is rho times the mean of its gather rays' estimates of L (rho = the
+// gathered albedo), or the preview's one estimate at the hit over the ~rho N deposits of bounce
+// >= 1, whose mean is the indirect radiance rho L itself; a mean lies between its
+// terms' extremes, so by the union bound each pixel lies in rho x the interval with probability
+// >= 1 - 2 alpha' terms. alpha' = 1e-3 / (2 pixels terms): the family-wise level is 1e-3 for each of
+// the 12 configurations. k grows as sqrt(N) (Jensen's consistency rule): the interval shrinks
+// with photons (printed). A preview that double-counts the direct light (the whole global map on
+// top of the shadow rays: + rho L_d, 7 sigma at N = 1e4) is rejected by the next test.
 namespace {
-/// The two-sided normal quantile z with 2 P(Z > z) = level (bisection).
-double two_sided_z(double level) {
-    double lo = 0.0, hi = 40.0;
-    while (hi - lo > 1e-12) {
-        const double m = (lo + hi) / 2.0;
-        (2.0 * stats::normal_survival(m) > level ? lo : hi) = m;
-    }
-    return lo;
+
+/// The interval every pixel of the closed sphere's image lies in (see above).
+photon_test::interval pixel_interval(double rho, double phi, std::size_t n, std::size_t k, std::uint64_t emitted,
+                                     std::size_t pixels, std::size_t terms, bool gathered) {
+    const double area = 4.0 * std::numbers::pi; // R = 1
+    const double l_direct = rho * phi / (4.0 * std::numbers::pi * std::numbers::pi);
+    const double scale = rho / std::numbers::pi * double(k) * (phi / double(emitted)) / area;
+    const double alpha = 1e-3 / (2.0 * double(pixels) * double(terms));
+    const photon_test::interval e = photon_test::knn_estimate_interval(n, k, scale, alpha);
+    const double albedo = gathered ? rho : 1.0; // the gathered estimates' f cos / pdf
+    return {l_direct + albedo * e.lo, l_direct + albedo * e.hi};
 }
+
 } // namespace
 
-TEST_CASE("closed sphere: every pixel within the estimate's bias and spread of the closed form", "[render][closed-form]") {
-    const double z = two_sided_z(1e-4);
+TEST_CASE("closed sphere: every pixel within the estimate's exact law about the closed form", "[render][closed-form]") {
     const double phi = 2.0;
     for (const double rho : {0.25, 0.5, 0.8})
         for (const std::size_t n : {std::size_t(10'000), std::size_t(40'000)})
@@ -115,33 +118,26 @@ TEST_CASE("closed sphere: every pixel within the estimate's bias and spread of t
                 shared.threads = 2;
                 INFO("rho " << rho << ", N " << n << ", k " << k << ", gather rays " << gather << ", seed 11");
                 const render_maps maps = build_render_maps(s, o, shared);
-                const double pi2 = std::numbers::pi * std::numbers::pi;
-                const double l_direct = rho * phi / (4.0 * pi2);
-                const double l_total = l_direct / (1.0 - rho);
-                const double kk = double(k);
-                // The preview reads ~rho N deposits; use the smaller N in var_U (the larger spread).
-                const double n_used = gather == 0 ? double(maps.indirect.size()) : double(n);
-                const double var_u = (n_used - 1.0) * (kk - 1.0) / (n_used * (kk - 2.0)) - 1.0;
-                const double mean_indirect = rho * l_total * kk / (kk - 1.0);
-                const double sigma = mean_indirect * std::sqrt(var_u + rho * (1.0 - rho) / double(n));
                 const film f = photon_map_renderer(s, maps, o).render(*s.view(), shared);
-                double worst = 0;
-                for (const dvec3& p : f.pixels()) worst = std::max(worst, std::fabs(p.x - (l_direct + mean_indirect)));
-                INFO("closed form L " << l_total << ", expected pixel " << l_direct + mean_indirect << ", sigma bound "
-                                      << sigma << ", worst pixel off by " << worst / sigma << " sigma (z " << z << ")");
-                CHECK(worst <= z * sigma);
-                CHECK(std::fabs(f.mean().x - (l_direct + mean_indirect)) <= z * sigma);
+                const std::size_t used = gather == 0 ? maps.indirect.size() : maps.global.size();
+                const photon_test::interval in = pixel_interval(rho, phi, used, k, maps.global_stats.emitted, f.size(),
+                                                                gather == 0 ? 1 : std::size_t(gather), gather > 0);
+                const double l_total = rho * phi / (4.0 * std::numbers::pi * std::numbers::pi * (1.0 - rho));
+                double lo = 1e300, hi = -1e300;
+                for (const dvec3& p : f.pixels()) {
+                    lo = std::min(lo, p.x);
+                    hi = std::max(hi, p.x);
+                }
+                INFO("closed form L " << l_total << "; interval [" << in.lo / l_total << ", " << in.hi / l_total
+                                      << "] L; pixels in [" << lo / l_total << ", " << hi / l_total << "] L; mean "
+                                      << f.mean().x / l_total << " L");
+                CHECK(lo >= in.lo);
+                CHECK(hi <= in.hi);
+                CHECK((f.mean().x >= in.lo && f.mean().x <= in.hi));
             }
 }
 
-// A diffuse floor alone under a point light: photons leave after one bounce, gather rays escape,
-// so the image is the direct light I cos / d^2 rho / pi at each ray's floor point, 0 past the
-// horizon. The reference pixel value is the same closed form integrated over the pixel's square
-// (a 32 x 32 midpoint grid); the render's 16 jittered samples must fall within z = 5 standard
-// errors (the grid's spread of the closed form over the square / 4) plus the grid's own error bound
-// (half the closed form's range over the square / 32).
 TEST_CASE("closed sphere: the bound rejects a preview that reads the direct photons twice", "[render][closed-form]") {
-    const double z = two_sided_z(1e-4);
     const double rho = 0.25, phi = 2.0;
     const std::size_t n = 10'000, k = 100;
     const scene_t s = closed_sphere(rho, phi);
@@ -159,14 +155,17 @@ TEST_CASE("closed sphere: the bound rejects a preview that reads the direct phot
     render_maps maps = build_render_maps(s, o, shared);
     maps.indirect = photon_map(maps.global.deposits()); // the mistake: direct photons kept
     const film f = photon_map_renderer(s, maps, o).render(*s.view(), shared);
-    const double l_direct = rho * phi / (4.0 * std::numbers::pi * std::numbers::pi);
-    const double l_total = l_direct / (1.0 - rho);
-    const double kk = double(k), nn = double(n);
-    const double mean_indirect = rho * l_total * kk / (kk - 1.0);
-    const double sigma = mean_indirect * std::sqrt((nn - 1.0) * (kk - 1.0) / (nn * (kk - 2.0)) - 1.0 + rho * (1.0 - rho) / nn);
+    // The interval for the right map's size (the mistaken map holds more deposits: a narrower
+    // estimate would only reject more).
+    const std::size_t right = [&] {
+        std::size_t c = 0;
+        for (const deposit& d : maps.global.deposits()) c += !d.direct();
+        return c;
+    }();
+    const photon_test::interval in = pixel_interval(rho, phi, right, k, maps.global_stats.emitted, f.size(), 1, false);
     std::size_t rejected = 0;
-    for (const dvec3& p : f.pixels()) rejected += std::fabs(p.x - (l_direct + mean_indirect)) > z * sigma;
-    INFO(rejected << " of " << f.size() << " pixels outside the bound");
+    for (const dvec3& p : f.pixels()) rejected += p.x < in.lo || p.x > in.hi;
+    INFO(rejected << " of " << f.size() << " pixels outside the interval");
     CHECK(rejected > f.size() / 2);
 }
 
