@@ -34,7 +34,9 @@
 #include <photon/trace/bsdf_policy.hpp>
 #include <photon/trace/jensen.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <limits>
 #include <numbers>
@@ -119,6 +121,10 @@ template <traceable_scene Scene, class Bsdf = course_bsdf>
 template <traceable_scene Scene, class Bsdf = course_bsdf>
 class photon_map_renderer {
     static_assert(bsdf_policy<Bsdf>, "photon::photon_map_renderer: Bsdf must satisfy photon::bsdf_policy");
+    // The specular continuation samples only the non-diffuse lobes, so it needs their probability.
+    static_assert(requires(const material& m) {
+        { Bsdf::probabilities(m) } -> std::same_as<lobe_probabilities>;
+    }, "photon::photon_map_renderer: Bsdf must give its lobe probabilities (Bsdf::probabilities, as photon::course_bsdf does)");
 
 public:
     /// A renderer over `scene` and `maps` (both must outlive it).
