@@ -45,8 +45,10 @@ struct settings {
 
 #ifdef PHOTON_SHOOT_WITH_MESH
 using scene_type = photon::scene<photon::sphere, photon::plane, photon::mesh>;
+using scene_grammar = photon::mesh_scene_grammar; // the reader knows `mesh` blocks
 #else
 using scene_type = photon::scene<photon::sphere, photon::plane>;
+using scene_grammar = photon::core_scene_grammar;
 #endif
 
 std::string png_bytes(const photon::raster& image) {
@@ -225,7 +227,7 @@ int main(int argc, char** argv) {
     const auto made = photon::missing_folders(how.out); // removed again if the run fails
 
     try {
-        const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
+        const auto description = photon::read_scene_file<scene_grammar>(how.scene, {.lenient = how.lenient});
         for (const auto& w : description.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         const auto scene = photon::make_scene<scene_type>(description);
 #ifdef PHOTON_SHOOT_WITH_MESH

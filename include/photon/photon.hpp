@@ -27,7 +27,6 @@
 #include <photon/scene/description.hpp>
 #include <photon/scene/material.hpp>
 #include <photon/scene/material_grammar.hpp>
-#include <photon/scene/mesh_grammar.hpp>
 #include <photon/scene/parser.hpp>
 #include <photon/scene/plane.hpp>
 #include <photon/scene/plane_grammar.hpp>

@@ -3,7 +3,7 @@
 find_package(CGAL CONFIG REQUIRED)
 
 photon_add_test(test_mesh
-  test_triangle.cpp test_bvh.cpp test_watertight.cpp test_io.cpp test_loader.cpp
+  test_triangle.cpp test_bvh.cpp test_watertight.cpp test_io.cpp test_loader.cpp test_grammar.cpp
   test_cgal_oracle.cpp test_trace.cpp
   LIBS photon::openmesh CGAL::CGAL)
 

@@ -24,15 +24,15 @@ struct scratch {
 };
 
 // A description with one glass material and one mesh block at scene.txt:7:1.
-scene_description one_mesh(const mesh_description& g) {
-    scene_description d;
+mesh_scene_description one_mesh(const mesh_description& g) {
+    mesh_scene_description d;
     d.file = "scene.txt";
     material glass;
     glass.name = "glass";
     glass.alpha = 0.5;
     glass.ior = 1.5;
     d.materials.push_back(glass);
-    object_description o;
+    mesh_scene_grammar::object o;
     o.name = "gem";
     o.kind = "mesh";
     o.where = {"scene.txt", 7, 1};

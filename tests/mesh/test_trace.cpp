@@ -200,7 +200,7 @@ TEMPLATE_TEST_CASE("global photons play the roulette on an opaque mesh", "[mesh]
 TEST_CASE("the mesh scene files load and their glass meshes make caustics", "[mesh][trace]") {
     for (const char* name : {"glass-mesh-over-floor.txt", "airball-mesh.txt"}) {
         INFO(name);
-        const auto d = read_scene_file(std::string(PHOTON_SCENES_DIR) + "/" + name);
+        const auto d = read_scene_file<mesh_scene_grammar>(std::string(PHOTON_SCENES_DIR) + "/" + name);
         const auto s = make_scene<mesh_scene>(d);
         CHECK(mesh_warnings(s).empty());
         const auto meshes = s.objects<mesh>();

@@ -44,17 +44,19 @@ TEST_CASE("make_scene builds airball as scene<sphere, plane>", "[build][airball]
     CHECK(s.material_at(*hit).name == "cyan");
 }
 
-TEST_CASE("make_scene rejects a mesh block for a scene type without meshes", "[build][mesh]") {
-    const auto d = photon::parse_scene("material m { }\nsphere s { material m }\n"
-                                       "  mesh bunny { material m file bunny.off }\n",
-                                       "meshy.txt");
+TEST_CASE("the core reader refuses a mesh block before make_scene sees it", "[build][mesh]") {
+    // `mesh` is the mesh extension's block kind (photon/mesh/grammar.hpp): the core reader does not
+    // know it. make_scene's own refusal of a kind the scene type lacks: grammar_test.cpp (a kind
+    // of the test's own) and tests/mesh/test_loader.cpp (a mesh).
     try {
-        (void)photon::make_scene<scene_sp>(d);
+        (void)photon::parse_scene("material m { }\nsphere s { material m }\n"
+                                  "  mesh bunny { material m file bunny.off }\n",
+                                  "meshy.txt");
         FAIL("no error");
     } catch (const photon::parse_error& e) {
         CHECK(e.where() == photon::text_position{"meshy.txt", 3, 3});
-        CHECK(std::string(e.what()) ==
-              "meshy.txt:3:3: this program's scene type has no 'mesh' primitive for object 'bunny'");
+        CHECK(std::string(e.what()) == "meshy.txt:3:3: unknown block kind 'mesh' (expected camera, "
+                                       "light, material, plane or sphere)");
     }
 }
 

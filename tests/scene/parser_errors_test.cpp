@@ -55,13 +55,13 @@ TEST_CASE("the message has the compiler form FILE:LINE:COLUMN: message", "[parse
 
 TEST_CASE("unknown block kinds and stray braces are rejected", "[parser][errors]") {
     check_error("sphre b { }", 1, 1,
-                "unknown block kind 'sphre' (expected camera, light, material, plane, sphere or mesh)");
+                "unknown block kind 'sphre' (expected camera, light, material, plane or sphere)");
     check_error("material m { }\n  lamp l { }", 2, 3,
-                "unknown block kind 'lamp' (expected camera, light, material, plane, sphere or mesh)");
+                "unknown block kind 'lamp' (expected camera, light, material, plane or sphere)");
     check_error("material m { } }", 1, 16,
-                "expected a block kind (camera, light, material, plane, sphere or mesh), got '}'");
+                "expected a block kind (camera, light, material, plane or sphere), got '}'");
     check_error("{ }", 1, 1,
-                "expected a block kind (camera, light, material, plane, sphere or mesh), got '{'");
+                "expected a block kind (camera, light, material, plane or sphere), got '{'");
 }
 
 TEST_CASE("unknown attributes are rejected, naming the block and what it takes", "[parser][errors]") {
@@ -76,9 +76,6 @@ TEST_CASE("unknown attributes are rejected, naming the block and what it takes",
     check_error("material m { shininess 3 }", 1, 14,
                 "unknown attribute 'shininess' in material 'm' (expected ambient, diffuse, specular, "
                 "alpha, ior or '}')");
-    check_error("mesh x { size 3 }", 1, 10,
-                "unknown attribute 'size' in mesh 'x' (expected material, file, scale, translate, "
-                "rotate or '}')");
     check_error("sphere s { { } }", 1, 12, "expected an attribute of sphere 's' or '}', got '{'");
 }
 
@@ -113,7 +110,6 @@ TEST_CASE("missing and non-numeric values quote the attribute and the token", "[
                 "expected 3 numbers after 'emissivity', got 'x'");
     check_error("material m { alpha high }", 1, 20, "expected a number after 'alpha', got 'high'");
     check_error("camera c { worlddim 8 }", 1, 23, "expected 2 numbers after 'worlddim', got '}'");
-    check_error("mesh x { rotate 0 1 0 }", 1, 23, "expected 4 numbers after 'rotate', got '}'");
     // Forms that are not numbers: the whole token must be one.
     const auto bad = GENERATE("+-2", "++2", "+", "-", "1e", "0x10", "1,5", "2abc", ".", "1..2", "e5");
     check_error(std::string("sphere s { radius ") + bad + " }", 1, 19,
@@ -143,8 +139,6 @@ TEST_CASE("duplicate names name the earlier definition", "[parser][errors]") {
     // Objects share one namespace whatever their kind.
     check_error("material m { }\n  sphere x { material m }\nplane x { material m }", 3, 7,
                 "duplicate name 'x': sphere 'x' is already defined at t.txt:2:3");
-    check_error("material m { } mesh x { material m file a.off } sphere x { material m }", 1, 56,
-                "duplicate name 'x': mesh 'x' is already defined at t.txt:1:16");
     check_error("light l { } light l { }", 1, 19,
                 "duplicate name 'l': light 'l' is already defined at t.txt:1:1");
     check_error("camera c { } camera c { }", 1, 21,
@@ -161,8 +155,6 @@ TEST_CASE("object materials must exist and are required", "[parser][errors]") {
                 "expected 'material NAME' in sphere 's' (every object needs a material)");
     check_error("\n  plane p { normal 0 0 1 }", 2, 3,
                 "expected 'material NAME' in plane 'p' (every object needs a material)");
-    check_error("mesh x { file a.off }", 1, 1,
-                "expected 'material NAME' in mesh 'x' (every object needs a material)");
     check_error("sphere s { material }", 1, 21,
                 "expected a material name after 'material', got '}'");
     check_error("sphere s { material", 1, 20,
@@ -222,20 +214,6 @@ TEST_CASE("a transmissive material needs an ior > 0", "[parser][errors]") {
     check_error("material glass { ior -1.5 alpha 1 }", 1, 22,
                 "expected a number > 0 after 'ior', got '-1.5' (material 'glass' is transmissive: "
                 "alpha 1)");
-}
-
-TEST_CASE("mesh blocks are checked", "[parser][errors][mesh]") {
-    check_error("material m { }\nmesh bunny { material m scale 2 }", 2, 1,
-                "expected 'file PATH' in mesh 'bunny'");
-    check_error("mesh x { material m file }", 1, 26, "expected a file path after 'file', got '}'");
-    check_error("mesh x { file", 1, 14, "expected a file path after 'file', got end of file");
-    check_error("mesh x { scale 0 }", 1, 16, "expected a number > 0 after 'scale', got '0'");
-    check_error("mesh x { scale -2 }", 1, 16, "expected a number > 0 after 'scale', got '-2'");
-    check_error("mesh x { rotate 0 0 0 45 }", 1, 10,
-                "expected a non-zero rotation axis after 'rotate', got '0 0 0'");
-    check_error("mesh x { rotate 0 1 0 quarter }", 1, 23,
-                "expected 4 numbers after 'rotate', got 'quarter'");
-    check_error("mesh x { translate 1 2 }", 1, 24, "expected 3 numbers after 'translate', got '}'");
 }
 
 TEST_CASE("read_scene_file reports a file it cannot open", "[parser][errors]") {
@@ -314,7 +292,7 @@ TEST_CASE("lenient mode skips unknown top-level words and whole unknown blocks",
     CHECK(s.warnings[2] == "t.txt:3:1: skipped unknown word 'version'");
     CHECK(s.warnings[3] == "t.txt:3:9: skipped unknown word '2'");
     check_error(text, 1, 1,
-                "unknown block kind 'texture' (expected camera, light, material, plane, sphere or mesh)");
+                "unknown block kind 'texture' (expected camera, light, material, plane or sphere)");
 }
 
 TEST_CASE("lenient mode still rejects everything but unknown words", "[parser][lenient]") {
@@ -329,7 +307,7 @@ TEST_CASE("lenient mode still rejects everything but unknown words", "[parser][l
     check_error("sphere s material m }", 1, 10,
                 "expected '{' after sphere 's', got 'material'", lenient);
     check_error("material m { } }", 1, 16,
-                "expected a block kind (camera, light, material, plane, sphere or mesh), got '}'", lenient);
+                "expected a block kind (camera, light, material, plane or sphere), got '}'", lenient);
     check_error("light l { glow 1", 1, 17,
                 "expected '}' to close light 'l' (opened at t.txt:1:1), got end of file", lenient);
     check_error("sphere s { radius 0 }", 1, 19,

@@ -1,11 +1,11 @@
 // The scene reader on well-formed input: every attribute of every kind, number forms, comments,
-// defaults, late materials, mesh paths, and the shipped scene files.
+// defaults, late materials and the shipped scene files. (The `mesh` block is the mesh extension's:
+// tests/mesh/test_grammar.cpp.)
 #include <photon/scene/parser.hpp>
 
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <variant>
 
@@ -20,20 +20,9 @@ const photon::sphere_description& sphere_of(const photon::object_description& d)
 const photon::plane_description& plane_of(const photon::object_description& d) {
     return std::get<photon::plane_description>(d.geometry);
 }
-const photon::mesh_description& mesh_of(const photon::object_description& d) {
-    return std::get<photon::mesh_description>(d.geometry);
-}
 
 std::filesystem::path scene_path(const char* name) {
     return std::filesystem::path(PHOTON_SCENES_DIR) / name;
-}
-
-/// A fresh folder under the system temp folder for one test.
-std::filesystem::path temp_dir(const std::string& name) {
-    const auto dir = std::filesystem::temp_directory_path() / ("photon-test-scene-" + name);
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
 }
 
 } // namespace
@@ -45,7 +34,6 @@ light lamp { location -1 2 -3 emissivity 0.5 0.25 2 }
 material m { ambient 1 2 3 diffuse .1 .2 .3 specular .4 .5 .6 alpha .7 ior 1.33 }
 sphere ball { material m center 1 -2 -3 radius 0.5 }
 plane ground { material m normal 0 2 0 point 0 -1 0 }
-mesh bunny { material m file bunny.off scale 2 translate 1 2 3 rotate 0 0 1 90 }
 )");
     REQUIRE(s.file == "<string>");
     REQUIRE(s.cameras.size() == 1);
@@ -71,7 +59,7 @@ mesh bunny { material m file bunny.off scale 2 translate 1 2 3 rotate 0 0 1 90 }
     CHECK(m.alpha == 0.7);
     CHECK(m.ior == 1.33);
 
-    REQUIRE(s.objects.size() == 3);
+    REQUIRE(s.objects.size() == 2);
     CHECK(s.objects[0].name == "ball");
     CHECK(s.objects[0].kind == "sphere");
     CHECK(s.objects[0].material == 0);
@@ -80,20 +68,12 @@ mesh bunny { material m file bunny.off scale 2 translate 1 2 3 rotate 0 0 1 90 }
     CHECK(s.objects[1].kind == "plane");
     CHECK(plane_of(s.objects[1]).normal == dvec3(0, 2, 0)); // as written, not normalised
     CHECK(plane_of(s.objects[1]).point == dvec3(0, -1, 0));
-    CHECK(s.objects[2].kind == "mesh");
-    const auto& g = mesh_of(s.objects[2]);
-    CHECK(g.file == "bunny.off");
-    CHECK(g.resolved_file == "bunny.off"); // no base folder given
-    CHECK(g.scale == 2.0);
-    CHECK(g.translate == dvec3(1, 2, 3));
-    CHECK(g.rotate_axis == dvec3(0, 0, 1));
-    CHECK(g.rotate_degrees == 90.0);
     CHECK(s.warnings.empty());
 }
 
 TEST_CASE("unset values take their documented defaults", "[parser]") {
     const auto s = parse_scene("camera c { } light l { } material m { } sphere s { material m } "
-                               "plane p { material m } mesh x { material m file a.off }");
+                               "plane p { material m }");
     const photon::camera c = s.cameras.at(0);
     CHECK(c.width == 640);
     CHECK(c.height == 480);
@@ -113,11 +93,6 @@ TEST_CASE("unset values take their documented defaults", "[parser]") {
     CHECK(sphere_of(s.objects.at(0)).radius == 1.0);
     CHECK(plane_of(s.objects.at(1)).normal == dvec3(0, 1, 0));
     CHECK(plane_of(s.objects.at(1)).point == dvec3(0));
-    const auto& g = mesh_of(s.objects.at(2));
-    CHECK(g.scale == 1.0);
-    CHECK(g.translate == dvec3(0));
-    CHECK(g.rotate_axis == dvec3(0, 1, 0));
-    CHECK(g.rotate_degrees == 0.0);
 }
 
 TEST_CASE("numbers may be written in every decimal form", "[parser]") {
@@ -152,16 +127,13 @@ TEST_CASE("blocks are positioned at their kind word and keep file order", "[pars
     const auto s = parse_scene("  plane a { material m }\n"
                                "material m { }\n"
                                "\n"
-                               "    sphere b\n{ material m }\n"
-                               "mesh c { material m file c.off }\n",
+                               "    sphere b\n{ material m }\n",
                                "scene.txt");
-    REQUIRE(s.objects.size() == 3);
+    REQUIRE(s.objects.size() == 2);
     CHECK(s.objects[0].name == "a");
     CHECK(s.objects[0].where == photon::text_position{"scene.txt", 1, 3});
     CHECK(s.objects[1].name == "b");
     CHECK(s.objects[1].where == photon::text_position{"scene.txt", 4, 5});
-    CHECK(s.objects[2].name == "c");
-    CHECK(s.objects[2].where == photon::text_position{"scene.txt", 6, 1});
     CHECK(s.file == "scene.txt");
 }
 
@@ -210,32 +182,6 @@ TEST_CASE("an attribute given twice keeps its last value", "[parser]") {
                                "radius 3 material b }");
     CHECK(sphere_of(s.objects.at(0)).radius == 3.0);
     CHECK(s.objects.at(0).material == 1);
-}
-
-TEST_CASE("mesh paths resolve against the base folder unless absolute", "[parser][mesh]") {
-    const std::string text = "material m { }\n"
-                             "mesh rel { material m file meshes/bunny.off }\n"
-                             "mesh abs { material m file /data/cow.off scale 0.5 }\n";
-    const auto s = parse_scene(text, "x.txt", {}, "/scenes/here");
-    REQUIRE(s.objects.size() == 2);
-    CHECK(mesh_of(s.objects[0]).file == "meshes/bunny.off");
-    CHECK(mesh_of(s.objects[0]).resolved_file ==
-          (std::filesystem::path("/scenes/here") / "meshes/bunny.off").string());
-    CHECK(mesh_of(s.objects[1]).file == "/data/cow.off");
-    CHECK(mesh_of(s.objects[1]).resolved_file == "/data/cow.off");
-    CHECK(mesh_of(s.objects[1]).scale == 0.5);
-    CHECK(s.objects[0].where == photon::text_position{"x.txt", 2, 1});
-}
-
-TEST_CASE("read_scene_file resolves mesh paths against the scene file's folder", "[parser][mesh]") {
-    const auto dir = temp_dir("mesh");
-    const auto file = dir / "with-mesh.txt";
-    std::ofstream(file) << "material m { }\nmesh cow { material m file cow.off }\n";
-    const auto s = photon::read_scene_file(file);
-    CHECK(s.file == file.string());
-    CHECK(mesh_of(s.objects.at(0)).resolved_file == (dir / "cow.off").string());
-    CHECK(s.objects.at(0).where == photon::text_position{file.string(), 2, 1});
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("airball loads with the assignment's counts and values", "[parser][airball]") {

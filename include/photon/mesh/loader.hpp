@@ -1,12 +1,13 @@
 #pragma once
 /// \file
-/// `mesh` blocks of scene files (their grammar: photon/scene/mesh_grammar.hpp, which every program
-/// reads, with or without this extension): `shape_loader<triangle_mesh<T>>` reads the block's
+/// `mesh` blocks of scene files (their grammar: photon/mesh/grammar.hpp, read by
+/// `read_scene_file<mesh_scene_grammar>`): `shape_loader<triangle_mesh<T>>` reads the block's
 /// file, places it (scale, rotate, translate), and builds the mesh, so that
 /// `make_scene<scene<sphere, plane, mesh>>(description)` loads meshes. Errors are `parse_error`s
 /// at the block: a missing or unreadable file, a file without faces, a mesh whose faces are all
 /// degenerate, a zero rotation axis. Skipped degenerate faces are counted in a warning that the
 /// mesh keeps (`triangle_mesh::warnings()`, all of a scene's through `mesh_warnings(scene)`).
+#include <photon/mesh/grammar.hpp>
 #include <photon/mesh/io.hpp>
 #include <photon/mesh/transform.hpp>
 #include <photon/mesh/triangle_mesh.hpp>
@@ -14,7 +15,6 @@
 
 #include <string>
 #include <type_traits>
-#include <variant>
 #include <vector>
 
 namespace photon {
@@ -25,8 +25,7 @@ struct shape_loader<triangle_mesh<T>> {
     using description = mesh_description; ///< read by block_grammar<mesh_description>
     static constexpr std::string_view kind = block_grammar<description>::kind;
 
-    static triangle_mesh<T> load(const object_description& d) {
-        const auto& g = std::get<description>(d.geometry);
+    static triangle_mesh<T> load(const description& g, const object_header& d) {
         const std::string& path = g.resolved_file.empty() ? g.file : g.resolved_file;
         const std::string who = "mesh '" + d.name + "': ";
         if (g.rotate_degrees != 0.0 && glm::dot(g.rotate_axis, g.rotate_axis) == 0.0)

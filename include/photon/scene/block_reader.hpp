@@ -5,7 +5,8 @@
 /// throws `parse_error` at the offending token with a message that says what was expected; and
 /// `block_grammar<Value>`, the grammar of one block kind, specialised beside each kind
 /// (scene/camera_grammar.hpp, material_grammar.hpp, sphere_grammar.hpp, plane_grammar.hpp,
-/// mesh_grammar.hpp). The kinds are listed once, in `block_kinds` (scene/parser.hpp).
+/// photon/mesh/grammar.hpp). A reader's kinds are listed once, in its `scene_grammar`
+/// (scene/description.hpp).
 ///
 /// Conventions: positions are those of photon/detail/scene_lexer.hpp (1-based, bytes); a value
 /// that is missing is reported at the end of the text; messages read

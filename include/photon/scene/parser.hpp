@@ -2,13 +2,16 @@
 /// \file
 /// The scene-file reader. A scene file is a sequence of blocks `KIND NAME { ATTRIBUTE VALUES ... }`;
 /// tokens are split by whitespace, `{` and `}` also stand alone, `#` comments to the end of the
-/// line (photon/detail/scene_lexer.hpp). The kinds are listed once, in `block_kinds`; each kind's
-/// attributes are read by its `block_grammar` (scene/block_reader.hpp), which lives beside the
-/// kind: camera_grammar.hpp, material_grammar.hpp (material, light), sphere_grammar.hpp,
-/// plane_grammar.hpp, mesh_grammar.hpp. This file reads what every block shares: the kind word,
+/// line (photon/detail/scene_lexer.hpp). Which kinds a reader knows is its `scene_grammar`
+/// (scene/description.hpp), a template argument: the core reader (`core_scene_grammar`, the
+/// default) knows camera, light, material, plane and sphere; `parse_scene<G>` reads the kinds of
+/// G, e.g. `mesh_scene_grammar` (photon/mesh/grammar.hpp) adds `mesh`. Each kind's attributes are
+/// read by its `block_grammar` (scene/block_reader.hpp), which lives beside the kind:
+/// camera_grammar.hpp, material_grammar.hpp (material, light), sphere_grammar.hpp,
+/// plane_grammar.hpp, mesh/grammar.hpp. This file reads what every block shares: the kind word,
 /// the name and its namespace, the braces, an object's `material NAME`, unknown words.
 ///
-/// Conventions of the result (`scene_description`):
+/// Conventions of the result (`G::description`, `scene_description` for the core reader):
 /// - cameras, lights, materials and objects keep the order of the file; an object's `material` is
 ///   an index into `materials`, resolved after the whole file is read (a material may come after
 ///   its first use);
@@ -16,16 +19,12 @@
 /// - an attribute given twice keeps its last value.
 ///
 /// Every error is a `parse_error` at the offending token (or, for "missing" errors, at the block or
-/// at the end of the text), with a message that says what was expected. Names live in four
-/// namespaces: materials, objects (every object kind together), lights, cameras.
+/// at the end of the text), with a message that says what was expected. A kind the reader does
+/// not know is an unknown block kind, whatever another reader would make of it. Names live in
+/// four namespaces: materials, objects (every object kind together), lights, cameras.
 #include <photon/core/parse_error.hpp>
 #include <photon/scene/block_reader.hpp>
-#include <photon/scene/camera_grammar.hpp>
 #include <photon/scene/description.hpp>
-#include <photon/scene/material_grammar.hpp>
-#include <photon/scene/mesh_grammar.hpp>
-#include <photon/scene/plane_grammar.hpp>
-#include <photon/scene/sphere_grammar.hpp>
 
 #include <cerrno>
 #include <cstddef>
@@ -52,22 +51,6 @@ struct parse_options {
     bool lenient = false;
 };
 
-/// Every block kind of a scene file, by the value its block reads into, in the order messages
-/// list them. Object kinds are the alternatives of `object_geometry`; the others are camera,
-/// light and material.
-using block_kinds =
-    std::tuple<camera, light, material, plane_description, sphere_description, mesh_description>;
-
-/// Reads a scene from text; `file` labels positions in errors. Relative mesh paths are resolved
-/// against `base_dir`.
-inline scene_description parse_scene(std::string_view text, std::string file = "<string>",
-                                     parse_options options = {},
-                                     const std::filesystem::path& base_dir = {});
-
-/// Reads a scene file; mesh paths resolve against its folder.
-inline scene_description read_scene_file(const std::filesystem::path& path,
-                                         parse_options options = {});
-
 namespace detail {
 
 template <class V, class Variant>
@@ -75,18 +58,13 @@ inline constexpr bool is_alternative = false;
 template <class V, class... A>
 inline constexpr bool is_alternative<V, std::variant<A...>> = (std::is_same_v<V, A> || ...);
 
-/// Every object kind (alternative of `object_geometry`) is one of the kinds K.
-template <class... K>
-consteval bool lists_every_object(std::tuple<K...>*) {
-    return []<class... A>(std::variant<A...>*) {
-        return (is_alternative<A, std::variant<K...>> && ...);
-    }(static_cast<object_geometry*>(nullptr));
-}
-static_assert(lists_every_object(static_cast<block_kinds*>(nullptr)),
-              "photon::block_kinds must list every alternative of photon::object_geometry");
-
-/// One pass over the tokens of a scene text, filling a `scene_description`.
+/// One pass over the tokens of a scene text, filling a `Grammar::description`.
+template <class Grammar>
 class scene_parser {
+    using description = typename Grammar::description;
+    using kind_table = typename Grammar::kinds;
+
+
 public:
     scene_parser(std::string_view text, std::string file, parse_options options,
                  std::filesystem::path base_dir)
@@ -95,7 +73,7 @@ public:
     }
 
     /// Reads every block, then resolves material names.
-    scene_description run() {
+    description run() {
         while (const scene_token* word = in_.take()) top_level(*word);
         resolve_materials();
         return std::move(out_);
@@ -115,9 +93,9 @@ private:
     };
 
     template <class V>
-    static constexpr bool is_object = is_alternative<V, object_geometry>;
+    static constexpr bool is_object = is_alternative<V, typename Grammar::geometry>;
 
-    /// "camera, light, material, plane, sphere or mesh".
+    /// "camera, light, material, plane or sphere" (the core reader).
     template <class... K>
     static std::string kind_list(std::tuple<K...>*) {
         constexpr std::string_view words[] = {block_grammar<K>::kind...};
@@ -128,13 +106,13 @@ private:
         }
         return s;
     }
-    static std::string kinds() { return kind_list(static_cast<block_kinds*>(nullptr)); }
+    static std::string kinds() { return kind_list(static_cast<kind_table*>(nullptr)); }
     template <class... K>
     static bool is_kind_of(std::string_view w, std::tuple<K...>*) {
         return ((w == block_grammar<K>::kind) || ...);
     }
     static bool is_kind(std::string_view w) {
-        return is_kind_of(w, static_cast<block_kinds*>(nullptr));
+        return is_kind_of(w, static_cast<kind_table*>(nullptr));
     }
 
     // ---- tokens and messages -------------------------------------------------------------------
@@ -152,7 +130,7 @@ private:
 
     // ---- blocks --------------------------------------------------------------------------------
     void top_level(const scene_token& kind) {
-        if (read_if_kind(kind, static_cast<block_kinds*>(nullptr))) return;
+        if (read_if_kind(kind, static_cast<kind_table*>(nullptr))) return;
         if (is_brace(&kind))
             fail(at(&kind), "expected a block kind (" + kinds() + "), got " + got(&kind));
         else if (options_.lenient) skip_unknown_block(kind);
@@ -180,7 +158,7 @@ private:
     template <class V>
     void read_block(const scene_token& kind) {
         static_assert(readable_block<V>,
-                      "photon::parse_scene: each kind of photon::block_kinds must satisfy "
+                      "photon::parse_scene: each kind of the photon::scene_grammar must satisfy "
                       "photon::readable_block (specialise photon::block_grammar for it)");
         const block b = open(kind, space<V>());
         block_grammar<V> grammar;
@@ -287,7 +265,7 @@ private:
             fail(b.where,
                  "expected 'material NAME' in " + describe(b) + " (every object needs a material)");
         uses_.push_back(*m);
-        object_description d;
+        typename Grammar::object d;
         d.name = b.name;
         d.kind = std::string(b.kind);
         d.where = b.where;
@@ -302,7 +280,7 @@ private:
             index.emplace(out_.materials[i].name, i);
         for (std::size_t i = 0; i < uses_.size(); ++i) {
             const auto it = index.find(uses_[i].name);
-            object_description& d = out_.objects[i];
+            auto& d = out_.objects[i];
             if (it == index.end())
                 fail(uses_[i].where, "unknown material " + quote(uses_[i].name) + " for " +
                                          d.kind + " " + quote(d.name) +
@@ -313,21 +291,27 @@ private:
 
     block_reader in_;
     parse_options options_;
-    scene_description out_;
+    description out_;
     names materials_, objects_, lights_, cameras_;
     std::vector<material_use> uses_; ///< one per object, in order
 };
 
 } // namespace detail
 
-inline scene_description parse_scene(std::string_view text, std::string file,
-                                     parse_options options,
-                                     const std::filesystem::path& base_dir) {
-    return detail::scene_parser(text, std::move(file), options, base_dir).run();
+/// Reads a scene from text with the block kinds of `Grammar` (the core reader's by default);
+/// `file` labels positions in errors. Relative file names (a mesh's) resolve against `base_dir`.
+template <class Grammar = core_scene_grammar>
+[[nodiscard]] typename Grammar::description
+parse_scene(std::string_view text, std::string file = "<string>", parse_options options = {},
+            const std::filesystem::path& base_dir = {}) {
+    return detail::scene_parser<Grammar>(text, std::move(file), options, base_dir).run();
 }
 
-inline scene_description read_scene_file(const std::filesystem::path& path,
-                                         parse_options options) {
+/// Reads a scene file with the block kinds of `Grammar`; relative file names in it resolve
+/// against its folder.
+template <class Grammar = core_scene_grammar>
+[[nodiscard]] typename Grammar::description read_scene_file(const std::filesystem::path& path,
+                                                            parse_options options = {}) {
     const std::string label = path.string();
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
@@ -342,7 +326,7 @@ inline scene_description read_scene_file(const std::filesystem::path& path,
     }
     std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     if (in.bad()) throw parse_error({label, 0, 0}, "cannot read scene file");
-    return parse_scene(text, label, options, path.parent_path());
+    return parse_scene<Grammar>(text, label, options, path.parent_path());
 }
 
 } // namespace photon

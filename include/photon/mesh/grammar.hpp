@@ -1,12 +1,16 @@
 #pragma once
 /// \file
 /// The `mesh` block: `mesh NAME { material M file PATH [scale S] [translate X Y Z]
-/// [rotate X Y Z DEGREES] }` (the parser reads `material`, common to every object). Reading the
-/// block needs no mesh code, so that every program reads every scene file and a program without
-/// meshes refuses the block with its position (scene/build.hpp); the mesh extension
-/// (photon/mesh/loader.hpp, `shape_loader<triangle_mesh<T>>`) opens the file and places it.
+/// [rotate X Y Z DEGREES] }` (the parser reads `material`, common to every object), added to the
+/// scene reader the way any block kind is: a description type, its `block_grammar`, and a scene
+/// grammar that lists it (`mesh_scene_grammar`, read by `parse_scene<mesh_scene_grammar>` and
+/// `read_scene_file<mesh_scene_grammar>`). The core reader does not know the block: it reports it
+/// as an unknown block kind at its position. Reading the block needs no OpenMesh; the mesh
+/// extension's loader (photon/mesh/loader.hpp, `shape_loader<triangle_mesh<T>>`) opens the file
+/// and places it.
 #include <photon/math/vec.hpp>
 #include <photon/scene/block_reader.hpp>
+#include <photon/scene/description.hpp>
 
 #include <filesystem>
 #include <string>
@@ -56,5 +60,10 @@ struct block_grammar<mesh_description> {
             block_reader::fail(b.where, "expected 'file PATH' in " + block_reader::describe(b));
     }
 };
+
+/// The block kinds of a program with meshes: the core reader's and `mesh`.
+using mesh_scene_grammar = core_scene_grammar::with<mesh_description>;
+/// What a reader with meshes returns.
+using mesh_scene_description = mesh_scene_grammar::description;
 
 } // namespace photon
