@@ -92,6 +92,17 @@ struct scene_grammar {
     using with = scene_grammar<Objects..., More...>;
 };
 
+namespace detail {
+template <class G>
+inline constexpr bool is_scene_grammar = false;
+template <class... Objects>
+inline constexpr bool is_scene_grammar<scene_grammar<Objects...>> = true;
+} // namespace detail
+
+/// A reader's table of block kinds: some `scene_grammar<Objects...>`.
+template <class G>
+concept scene_grammar_type = detail::is_scene_grammar<G>;
+
 /// The core reader's block kinds: camera, light, material, plane, sphere.
 using core_scene_grammar = scene_grammar<plane_description, sphere_description>;
 

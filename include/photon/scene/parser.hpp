@@ -61,9 +61,11 @@ inline constexpr bool is_alternative<V, std::variant<A...>> = (std::is_same_v<V,
 /// One pass over the tokens of a scene text, filling a `Grammar::description`.
 template <class Grammar>
 class scene_parser {
+    static_assert(scene_grammar_type<Grammar>,
+                  "photon::parse_scene: the grammar must satisfy photon::scene_grammar_type (a "
+                  "photon::scene_grammar<...>, e.g. photon::core_scene_grammar::with<your_kind>)");
     using description = typename Grammar::description;
     using kind_table = typename Grammar::kinds;
-
 
 public:
     scene_parser(std::string_view text, std::string file, parse_options options,
