@@ -4,6 +4,6 @@
 if(NOT TARGET photon_check_core)
   return()
 endif()
-photon_add_test(test_check check_test.cpp cli_test.cpp LIBS photon_check_core)
+photon_add_test(test_check check_test.cpp cli_test.cpp combination_test.cpp LIBS photon_check_core)
 add_dependencies(test_check photon-check)
 target_compile_definitions(test_check PRIVATE PHOTON_CHECK_EXE="$<TARGET_FILE:photon-check>")

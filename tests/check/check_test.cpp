@@ -164,16 +164,13 @@ struct mistake_case {
 };
 
 test::photon_files snell(std::size_t n, std::uint64_t seed) {
-    using bundle = photon::spec_bundle::with_refraction<test::course_snell_refraction>;
-    return test::library_run<bundle>(test::airball_scene(), n, seed);
+    return test::mistaken_run({.snell_refraction = true}, n, seed);
 }
 test::photon_files downward(std::size_t n, std::uint64_t seed) {
-    using bundle = photon::spec_bundle::with_directions<test::downward_directions>;
-    return test::library_run<bundle>(test::airball_scene(), n, seed);
+    return test::mistaken_run({.downward_emission = true}, n, seed);
 }
 test::photon_files front_blind(std::size_t n, std::uint64_t seed) {
-    const test::front_blind_scene<test::check_scene> blind(test::airball_scene());
-    return test::library_run<photon::spec_bundle>(blind, n, seed);
+    return test::mistaken_run({.front_plane_hits_ignored = true}, n, seed);
 }
 test::photon_files opaque_first(std::size_t n, std::uint64_t seed) {
     return test::mistaken_run({.opaque_first_hit_sticks = true}, n, seed);

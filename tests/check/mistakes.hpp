@@ -2,14 +2,15 @@
 /// \file
 /// Simulations of the mistakes seen in public implementations of the assignment (spec-notes, "Not
 /// reproduced"), so that the tests can show photon-check names each one. Used only by tests/check.
-/// - Snell's law where the spec changes the sign, and photons emitted downward only: policies
-///   plugged into the library's own tracer (`spec_bundle::with_refraction<...>`,
-///   `with_directions<...>`);
+/// - Snell's law where the spec changes the sign, and photons emitted downward only: refraction
+///   and direction policies (`course_snell_refraction`, `downward_directions`);
 /// - plane hits in front of the image plane (z > 0) ignored: a scene wrapper;
 /// - a distance cap checked before the segment is added, caustic photons stuck at an opaque first
-///   hit, a reflect() that returns the negated mirror direction: `mistaken_tracer`, a copy of the
-///   library's caustic/global loops with switches, because the tracer has no hook for them. With
-///   every switch off it stores exactly what `photon_tracer<Scene, spec_bundle>` stores (tested).
+///   hit, a reflect() that returns the negated mirror direction: switches of `mistaken_tracer`, a
+///   copy of the library's caustic/global loops over those policies and that scene, because the
+///   tracer has no hook for them. With every mistake off it stores exactly what
+///   `photon_tracer<Scene, spec_bundle>` stores (tested). Any set of mistakes combines:
+///   `mistaken_run` (support.hpp) picks the policies and the scene from a `mistakes` value.
 #include <photon/math/optics.hpp>
 #include <photon/scene/plane.hpp>
 #include <photon/scene/scene.hpp>
@@ -90,19 +91,23 @@ private:
     const Scene* scene_;
 };
 
-/// Which of the tracer mistakes to make.
+/// Which mistakes to make (any combination).
 struct mistakes {
-    /// Discard a photon once the distance it has travelled exceeds this, testing before the
-    /// segment to the current hit is added (so the last segment is never capped). 0: no cap.
-    double distance_cap_before_segment = 0.0;
+    bool snell_refraction = false;         ///< course_snell_refraction instead of spec_refraction
+    bool downward_emission = false;        ///< downward_directions instead of spec_directions
+    bool front_plane_hits_ignored = false; ///< front_blind_scene over the scene
     /// Store a caustic photon at an opaque first hit instead of discarding it.
     bool opaque_first_hit_sticks = false;
     /// Reflect to `-(u - 2 (u.n) n)` instead of `u - 2 (u.n) n` (mirror bounces and TIR).
     bool negated_reflect = false;
+    /// Discard a photon once the distance it has travelled exceeds this, testing before the
+    /// segment to the current hit is added (so the last segment is never capped).
+    double distance_cap_before_segment = std::numeric_limits<double>::infinity();
 };
 
-/// The library's spec tracer (glibc rand, spec directions, spec refraction) with mistakes.
-template <class Scene>
+/// The library's spec tracer (glibc rand, spec flux) over Scene with the given refraction and
+/// direction policies, and the switches of `mistakes` that have no policy.
+template <class Scene, class Refraction = spec_refraction, class Directions = spec_directions>
 class mistaken_tracer {
 public:
     using bundle = spec_bundle;
@@ -137,7 +142,7 @@ private:
     }
     /// The capped implementation's test at the top of each bounce, before adding the segment.
     bool over_cap(double travelled) const {
-        return m_.distance_cap_before_segment > 0.0 && travelled > m_.distance_cap_before_segment;
+        return travelled > m_.distance_cap_before_segment;
     }
 
     bool caustic(photon_t& p) {
@@ -186,8 +191,8 @@ private:
     mistakes m_;
     rng_type rng_;
     int max_bounce_;
-    bundle::directions directions_{};
-    bundle::refraction refraction_{};
+    Directions directions_{};
+    Refraction refraction_{};
     bundle::flux flux_{};
 };
 

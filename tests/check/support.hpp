@@ -39,13 +39,32 @@ photon_files library_run(const Scene& s, std::size_t n, std::uint64_t seed) {
     return out;
 }
 
-/// n photons of each kind from the spec tracer with mistakes.
-inline photon_files mistaken_run(const mistakes& m, std::size_t n, std::uint64_t seed) {
-    mistaken_tracer<check_scene> tracer(airball_scene(), m, seed);
+namespace detail {
+template <class Refraction, class Directions, class Scene>
+photon_files mistaken_run_over(const Scene& s, const mistakes& m, std::size_t n, std::uint64_t seed) {
+    mistaken_tracer<Scene, Refraction, Directions> tracer(s, m, seed);
     photon_files out;
     out.caustic = tracer.shoot(photon_kind::caustic, n);
     out.global = tracer.shoot(photon_kind::global, n);
     return out;
+}
+template <class Refraction, class Scene>
+photon_files mistaken_run_with(const Scene& s, const mistakes& m, std::size_t n, std::uint64_t seed) {
+    return m.downward_emission ? mistaken_run_over<Refraction, downward_directions>(s, m, n, seed)
+                               : mistaken_run_over<Refraction, spec_directions>(s, m, n, seed);
+}
+template <class Scene>
+photon_files mistaken_run_on(const Scene& s, const mistakes& m, std::size_t n, std::uint64_t seed) {
+    return m.snell_refraction ? mistaken_run_with<course_snell_refraction>(s, m, n, seed)
+                              : mistaken_run_with<spec_refraction>(s, m, n, seed);
+}
+} // namespace detail
+
+/// n photons of each kind on airball from the spec tracer with the mistakes `m`, seed `seed`.
+inline photon_files mistaken_run(const mistakes& m, std::size_t n, std::uint64_t seed) {
+    if (!m.front_plane_hits_ignored) return detail::mistaken_run_on(airball_scene(), m, n, seed);
+    const front_blind_scene<check_scene> blind(airball_scene());
+    return detail::mistaken_run_on(blind, m, n, seed);
 }
 
 /// The reference seed the tests judge against (files come from other seeds).

@@ -1,0 +1,74 @@
+// photon-check's diagnosis when mistakes combine: every pair of the six simulated mistakes
+// (mistakes.hpp) and the triple seen in real student files (Snell's law + plane hits at z > 0
+// ignored + downward emission). The report must name every mistake present and no absent one.
+// Family level 0.001 (the tool's default), reference seed 1, file seed 11, n photons of each kind.
+#include "support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace check = photon::check;
+namespace test = photon::test;
+
+namespace {
+
+struct simulated {
+    const char* name;
+    check::mistake id;
+    void (*set)(test::mistakes&);
+};
+
+// The cap a public implementation used (`dis > 100`), tested before the segment is added.
+const simulated six[] = {
+    {"Snell", check::mistake::snell_refraction, [](test::mistakes& m) { m.snell_refraction = true; }},
+    {"downward", check::mistake::downward_emission, [](test::mistakes& m) { m.downward_emission = true; }},
+    {"z>0 ignored", check::mistake::front_plane_hits_ignored, [](test::mistakes& m) { m.front_plane_hits_ignored = true; }},
+    {"opaque first hit", check::mistake::opaque_first_hit, [](test::mistakes& m) { m.opaque_first_hit_sticks = true; }},
+    {"negated reflect", check::mistake::negated_reflect, [](test::mistakes& m) { m.negated_reflect = true; }},
+    {"cap 100", check::mistake::distance_cap, [](test::mistakes& m) { m.distance_cap_before_segment = 100.0; }},
+};
+
+constexpr std::uint64_t file_seed = 11;
+constexpr std::size_t photons = 50'000;
+
+std::string names(const std::vector<check::mistake>& v) {
+    std::string s;
+    for (auto m : v) s += std::string(s.empty() ? "" : ", ") + check::describe(m);
+    return s.empty() ? "none" : s;
+}
+
+void judge_combination(const std::vector<const simulated*>& present) {
+    test::mistakes m;
+    std::string label;
+    std::vector<check::mistake> expected;
+    for (const auto* s : present) {
+        s->set(m);
+        label += std::string(label.empty() ? "" : " + ") + s->name;
+        expected.push_back(s->id);
+    }
+    const auto report = test::judge(test::mistaken_run(m, photons, file_seed));
+    std::vector<check::mistake> named;
+    for (const auto& c : report.causes) named.push_back(c.what);
+    std::sort(expected.begin(), expected.end());
+    std::sort(named.begin(), named.end());
+    INFO(label << " (" << photons << " photons of each kind, file seed " << file_seed << ", reference seed "
+               << test::reference_seed << ")\n" << report.text);
+    CHECK_FALSE(report.pass);
+    CHECK(names(named) == names(expected));
+    std::printf("%-36s named: %s\n", label.c_str(), names(named).c_str());
+}
+
+} // namespace
+
+TEST_CASE("photon-check names both mistakes of every pair", "[check][combinations]") {
+    for (std::size_t i = 0; i < std::size(six); ++i)
+        for (std::size_t j = i + 1; j < std::size(six); ++j) judge_combination({&six[i], &six[j]});
+}
+
+TEST_CASE("photon-check names Snell + z > 0 ignored + downward emission together", "[check][combinations]") {
+    judge_combination({&six[0], &six[2], &six[1]});
+}
