@@ -15,7 +15,7 @@
 //    reference run with another seed; spec bundle, keyed, all threads.
 #include "bench_support.hpp"
 
-#include "../tests/support/chi_square.hpp"
+#include <photon/stats/chi_square.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -170,10 +170,10 @@ struct rng_row {
 /// (seeds 1, 2, ...): the sum of independent chi-squares is a chi-square with the summed degrees of
 /// freedom, so one p-value speaks for all runs and a lucky or unlucky seed weighs less.
 template <class Rng>
-photon::test::chi_square_result pairs_chi_square(bool keyed, std::size_t n, int seeds) {
+photon::stats::chi_square_result pairs_chi_square(bool keyed, std::size_t n, int seeds) {
     constexpr int side = 64;
     const auto cell = [](double u) { return std::min(side - 1, int(u * side)); };
-    photon::test::chi_square_result total;
+    std::vector<photon::stats::chi_square_result> runs;
     for (int seed = 1; seed <= seeds; ++seed) {
         std::vector<double> observed(side * side, 0.0), expected(side * side, double(n) / (side * side));
         Rng sequential(static_cast<std::uint64_t>(seed));
@@ -189,12 +189,9 @@ photon::test::chi_square_result pairs_chi_square(bool keyed, std::size_t n, int 
             }
             observed[std::size_t(cell(u1) * side + cell(u2))] += 1.0;
         }
-        const auto one = photon::test::pearson_chi_square(observed, expected);
-        total.statistic += one.statistic;
-        total.dof += one.dof;
+        runs.push_back(photon::stats::pearson_chi_square(observed, expected));
     }
-    total.p_value = photon::test::chi_square_survival(total.statistic, total.dof);
-    return total;
+    return photon::stats::combined(runs);
 }
 
 template <class Rng>

@@ -29,7 +29,9 @@
 #include <photon/scene/shape.hpp>
 #include <photon/scene/sphere.hpp>
 #include <photon/scene/traceable_scene.hpp>
+#include <photon/stats/chi_square.hpp>
 #include <photon/stats/distributions.hpp>
+#include <photon/stats/two_sample.hpp>
 #include <photon/store/photon_storage.hpp>
 #include <photon/store/storage.hpp>
 #include <photon/trace/bundles.hpp>

@@ -17,6 +17,7 @@
 #include <numbers>
 
 using namespace photon::test;
+using namespace photon::stats;
 
 namespace {
 constexpr int samples = 400'000; // ~420 a cell on the 40 x 24 grid; the poles' cells hold more

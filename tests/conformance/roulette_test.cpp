@@ -4,10 +4,10 @@
 // bounce it always escapes: a mirror bounce leaves exactly (0, 1, 0), a diffuse one a random
 // direction, a stick stores the photon. The tracer's own `global()` is what is observed.
 #include "support/statistical_plan.hpp"
-
 #include "support/tracer_options.hpp"
 
 #include <photon/photon.hpp>
+#include <photon/stats/chi_square.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -16,6 +16,7 @@
 #include <string>
 
 using namespace photon::test;
+using namespace photon::stats;
 
 namespace {
 using plane_scene = photon::scene<photon::plane>;

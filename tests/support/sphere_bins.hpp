@@ -4,7 +4,7 @@
 /// the coordinate along an axis (by Archimedes' hat-box theorem, equal widths in that coordinate
 /// cut equal areas) times equal azimuth sectors. Expected counts come from the CDF of the
 /// distribution along the axis, with the azimuth uniform and independent.
-#include "chi_square.hpp"
+#include <photon/stats/chi_square.hpp>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -17,6 +17,9 @@
 #include <vector>
 
 namespace photon::test {
+
+using stats::chi_square_result;
+using stats::pearson_chi_square;
 
 /// A (band, sector) histogram of directions about the axis `axis` (unit), with bands over
 /// [lo, hi] of the axial coordinate.

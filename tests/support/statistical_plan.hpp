@@ -7,7 +7,7 @@
 /// fixed seeds a false alarm would not go away on a rerun, so it must be rare, while 0.01 still
 /// leaves the tests their power (each companion test, run on a deliberately wrong model, must
 /// reach a p-value a million times below the per-test level, see `companion_p_max`).
-/// Sidak's correction gives each test the level 1 - (1 - 0.01)^(1/m).
+/// Sidak's correction (photon/stats/distributions.hpp) gives each test the level 1 - (1 - 0.01)^(1/m).
 ///
 /// The tests counted in `tests_in_run` (keep the list and the number in step):
 ///  1-3  spec direction: y marginal (arcsine), azimuth marginal (uniform), joint (y, azimuth)
@@ -15,7 +15,7 @@
 ///  5-7  cosine hemisphere about +z, about -z (the frame's singular side), about a tilted normal
 ///  8-11 roulette: four materials with a random outcome (Kd+Ks=1 twice, two with absorption)
 ///  12   uniform hemisphere against its own law (the control of the cosine companion)
-#include "chi_square.hpp"
+#include <photon/stats/distributions.hpp>
 
 namespace photon::test {
 
@@ -23,7 +23,7 @@ inline constexpr double family_alpha = 0.01;
 inline constexpr int tests_in_run = 12;
 
 /// The level each counted test uses.
-[[nodiscard]] inline double per_test_alpha() { return sidak_alpha(family_alpha, tests_in_run); }
+[[nodiscard]] inline double per_test_alpha() { return stats::sidak_alpha(family_alpha, tests_in_run); }
 
 /// A companion test (the same test run on a wrong model) must give p below this.
 [[nodiscard]] inline double companion_p_max() { return per_test_alpha() * 1e-6; }
