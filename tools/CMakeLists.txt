@@ -8,7 +8,8 @@ endif()
 find_package(CGAL CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
-add_library(photon_check_core STATIC photon-check/check.cpp photon-check/surfaces.cpp)
+add_library(photon_check_core STATIC
+  photon-check/check.cpp photon-check/diagnosis.cpp photon-check/report.cpp photon-check/surfaces.cpp)
 target_include_directories(photon_check_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/photon-check)
 target_link_libraries(photon_check_core PUBLIC photon::photon PRIVATE CGAL::CGAL photon_warnings)
 

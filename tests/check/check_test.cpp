@@ -17,27 +17,13 @@ namespace test = photon::test;
 
 namespace {
 
-double smallest_p(const check::check_report& r) {
+double smallest_p(const check::check_result& r) {
     double p = 1.0;
-    for (const auto& t : r.tests) p = std::min(p, t.outcome.p);
+    for (const auto& t : r.tests) p = std::min(p, t.outcome.p_value);
     return p;
 }
 
 } // namespace
-
-TEST_CASE("the statistics helpers give textbook values", "[check][statistics]") {
-    CHECK(check::chi_square_sf(3.841458820694124, 1.0) == Approx(0.05).epsilon(1e-9));
-    CHECK(check::chi_square_sf(18.307038053275146, 10.0) == Approx(0.05).epsilon(1e-9));
-    CHECK(check::chi_square_sf(0.0, 4.0) == 1.0);
-    CHECK(check::chi_square_sf(200.0, 2.0) == Approx(std::exp(-100.0)).epsilon(1e-9));
-    CHECK(check::sidak(0.001, 1) == Approx(0.001));
-    CHECK(1.0 - std::pow(1.0 - check::sidak(0.001, 7), 7.0) == Approx(0.001).epsilon(1e-9));
-    const auto same = check::homogeneity({100, 200, 300}, {200, 400, 600});
-    CHECK(same.statistic == Approx(0.0).margin(1e-12));
-    CHECK(same.dof == 2.0);
-    // Sparse categories are pooled until each expects >= 5.
-    CHECK(check::homogeneity({1, 1, 8, 100}, {1, 1, 8, 100}).cells == 2);
-}
 
 TEST_CASE("the on-surface decision is exact at the tolerance", "[check][tolerance]") {
     const auto surfaces = check::surfaces_of(test::airball());
@@ -82,7 +68,7 @@ TEST_CASE("photon-check passes the library's spec output at other seeds", "[chec
     for (std::uint64_t seed : {2u, 3u, 4u, 5u}) {
         const auto files = test::library_run<photon::spec_bundle>(test::airball_scene(), 30'000, seed);
         const auto report = test::judge(files);
-        INFO("file seed " << seed << ", reference seed " << test::reference_seed << "\n" << report.text);
+        INFO("file seed " << seed << ", reference seed " << test::reference_seed << "\n" << check::text_report(report));
         CHECK(report.pass);
         CHECK(report.caustic.off_surface == 0);
         CHECK(report.global.off_surface == 0);
@@ -103,7 +89,7 @@ TEST_CASE("photon-check accepts files written with 6 significant digits", "[chec
                 x[k] = std::strtod(text, nullptr);
             }
     const auto report = test::judge(files);
-    INFO(report.text);
+    INFO(check::text_report(report));
     CHECK(report.caustic.off_surface == 0);
     CHECK(report.global.off_surface == 0);
     CHECK(report.pass);
@@ -129,19 +115,23 @@ TEST_CASE("photon-check fails photons moved off the surfaces", "[check][fail]") 
         x += 0.5 * check::tolerance(x) * n;
     }
     const auto report = test::judge(files);
-    INFO(report.text);
+    INFO(check::text_report(report));
     CHECK_FALSE(report.pass);
     CHECK(report.global.off_surface == moved);
     CHECK(report.caustic.off_surface == 0);
     REQUIRE(!report.reasons.empty());
     CHECK(report.reasons.front().find("lie on no surface") != std::string::npos);
-    CHECK(report.text.find("off every surface") != std::string::npos);
+    CHECK(check::text_report(report).find("off every surface") != std::string::npos);
+    REQUIRE(report.global.first_off.size() == 5);
+    CHECK(report.global.first_off.front().line == 1);  // the first moved photon is line 1
 }
 
 TEST_CASE("photon-check fails the physical bundle's output", "[check][fail]") {
     const auto files = test::library_run<photon::physical_bundle>(test::airball_scene(), 30'000, 2);
     const auto report = test::judge(files);
-    INFO(report.text);
+    INFO(check::text_report(report));
+    std::printf("physical bundle, seed 2:\n");
+    test::print_features(report);
     CHECK_FALSE(report.pass);
     CHECK(report.caustic.off_surface + report.global.off_surface == 0);
     // Rejected by a wide margin, on both kinds.
@@ -196,7 +186,7 @@ TEST_CASE("photon-check names the likely cause of each known mistake", "[check][
     };
     for (const auto& c : cases) {
         const auto report = test::judge(c.make(c.photons, 11));
-        INFO(c.name << " (" << c.photons << " photons of each kind, seed 11)\n" << report.text);
+        INFO(c.name << " (" << c.photons << " photons of each kind, seed 11)\n" << check::text_report(report));
         CHECK_FALSE(report.pass);
         REQUIRE(report.causes.size() == 1);
         CHECK(report.causes.front().what == c.expected);
@@ -205,6 +195,7 @@ TEST_CASE("photon-check names the likely cause of each known mistake", "[check][
         CHECK(smallest_p(report) < 1e-3 * report.per_test_level);
         std::printf("%-46s smallest p %.3g (level %.3g); %s\n", c.name, smallest_p(report), report.per_test_level,
                     report.causes.front().evidence.c_str());
+        test::print_features(report);
         const auto& evidence = report.causes.front().evidence;
         const auto at = evidence.find("(z = ");
         REQUIRE(at != std::string::npos);

@@ -56,10 +56,11 @@ void judge_combination(const std::vector<const simulated*>& present) {
     std::sort(expected.begin(), expected.end());
     std::sort(named.begin(), named.end());
     INFO(label << " (" << photons << " photons of each kind, file seed " << file_seed << ", reference seed "
-               << test::reference_seed << ")\n" << report.text);
+               << test::reference_seed << ")\n" << check::text_report(report));
     CHECK_FALSE(report.pass);
     CHECK(names(named) == names(expected));
     std::printf("%-36s named: %s\n", label.c_str(), names(named).c_str());
+    test::print_features(report);
 }
 
 } // namespace

@@ -3,10 +3,12 @@
 #include "mistakes.hpp"
 
 #include <check.hpp>
+#include <report.hpp>
 
 #include <photon/scene/build.hpp>
 #include <photon/scene/parser.hpp>
 
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -70,10 +72,28 @@ inline photon_files mistaken_run(const mistakes& m, std::size_t n, std::uint64_t
 /// The reference seed the tests judge against (files come from other seeds).
 inline constexpr std::uint64_t reference_seed = 1;
 
-inline check::check_report judge(const photon_files& f) {
+/// The checker's options in the tests: the tool's defaults, reference seed `reference_seed`.
+inline check::check_options judge_options() {
     check::check_options o;
     o.seed = reference_seed;
-    return check::check_photons(airball(), f.caustic, f.global, o);
+    return o;
+}
+
+/// The files judged on airball. The reference run (100,000 photons of each kind unless a file
+/// has more) is computed once and shared by the tests: it is what check_photons would compute.
+inline check::check_result judge(const photon_files& f) {
+    const check::check_options o = judge_options();
+    if (f.caustic.size() > o.reference_size || f.global.size() > o.reference_size)
+        return check::check_photons(airball(), f.caustic, f.global, o);
+    static const check::reference_photons reference = check::run_reference(airball(), o, 0, 0);
+    return check::check_photons(airball(), reference, f.caustic, f.global, o);
+}
+
+/// Prints the diagnostic features of a result (file share, reference share, z), for the docs.
+inline void print_features(const check::check_result& r) {
+    for (const check::proportion* f : r.features.all())
+        std::printf("    %-76s %7.3f%% %7.3f%% z %7.1f\n", f->name.c_str(), 100.0 * f->file_share(),
+                    100.0 * f->reference_share(), f->z);
 }
 
 } // namespace photon::test

@@ -1,26 +1,31 @@
 #pragma once
 /// \file
 /// photon-check's judgement of two photon files (caustic and global, `x y z` a line) against a
-/// scene, as a library: `check_photons` does everything the command does except reading files and
-/// printing. How it decides (see docs/conformance.md, "Grading a photon file with photon-check"):
-/// 1. every photon must lie on a surface of the scene, within the tolerance of surfaces.hpp,
-///    decided exactly with CGAL; any photon off every surface fails the files;
-/// 2. the library's own spec run (`photon_tracer<scene, spec_bundle>`, seed `seed`) gives a
-///    reference of max(file count, `reference_size`) photons of each kind; per kind, two-sample
-///    chi-square tests of homogeneity compare the files with it: photons per surface, and photons
-///    per cell of an 8 x 8 equal-count grid on each main surface (>= 5% of the reference's
-///    photons); for caustic photons also the centroid on the main caustic surface (a two-sample
-///    test of equal 2-D means, within the reference's central 98% box). The family of tests has
-///    level `alpha` (Sidak: each test at 1 - (1 - alpha)^(1/m));
-/// 3. a failure whose signature matches a known mistake (spec-notes, "Not reproduced") names it.
+/// scene, as a library. The steps are functions, and the judgement is a value (`check_result`)
+/// that report.hpp writes as text or JSON. How it decides (see docs/conformance.md, "Grading a
+/// photon file with photon-check"):
+/// 1. `place_photons` (surfaces.hpp): every photon must lie on a surface of the scene, within the tolerance of
+///    surfaces.hpp, decided exactly with CGAL; any photon off every surface fails the files;
+/// 2. `run_reference`: the library's own spec run (`photon_tracer<scene, spec_bundle>`, seed
+///    `seed`) gives a reference of max(file count, `reference_size`) photons of each kind;
+/// 3. `test_kind`: per kind, two-sample chi-square tests of homogeneity compare the files with it:
+///    photons per surface, per cell of an 8 x 8 equal-count grid on each main surface (>= 5% of
+///    the reference's photons), per distance shell from the lights; for caustic photons also the
+///    centroid on the main caustic surface (a two-sample test of equal 2-D means, within the
+///    reference's central 98% box). The family of tests has level `alpha` (Sidak: each test at
+///    1 - (1 - alpha)^(1/m));
+/// 4. `measure_features` and `diagnose` (diagnosis.hpp): a failure whose signature matches a
+///    known mistake (spec-notes, "Not reproduced") names it.
+#include "diagnosis.hpp"
 #include "surfaces.hpp"
-#include "statistics.hpp"
 
 #include <photon/math/vec.hpp>
 #include <photon/scene/description.hpp>
+#include <photon/stats/chi_square.hpp>
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,42 +41,17 @@ struct check_options {
     std::string global_label = "global";
 };
 
-/// The known mistakes a report can name.
-enum class mistake {
-    front_plane_hits_ignored, ///< plane hits in front of the image plane (z > 0) ignored
-    distance_cap,             ///< a distance cap checked before the segment is added
-    opaque_first_hit,         ///< caustic photons stuck at an opaque first hit
-    negated_reflect,          ///< a reflect() that returns the negated mirror direction
-    downward_emission,        ///< photons emitted downward only
-    snell_refraction,         ///< Snell's law used where the spec changes the sign
-};
+/// Empty when the options can be used, else what is wrong with the first bad one (checked before
+/// any work: alpha in (0, 0.5], max_bounce in [0, 1000], reference_size >= 1).
+[[nodiscard]] std::string invalid_option(const check_options& o);
 
-/// The mistake in words.
-[[nodiscard]] const char* describe(mistake m) noexcept;
-
-/// One statistical test of the family.
-struct test_line {
-    std::string name;
-    test_outcome outcome;
-    bool rejected = false;
-};
-
-/// A likely cause, and the evidence for it.
-struct likely_cause {
-    mistake what;
-    std::string evidence;
-};
-
-/// One diagnostic feature: a proportion in the files and in the reference.
-struct feature {
-    std::string name;
-    double file_count = 0.0, file_total = 0.0;
-    double reference_count = 0.0, reference_total = 0.0;
-    double z = 0.0; ///< two-proportion z of file minus reference
-    [[nodiscard]] double file_share() const { return file_total > 0.0 ? file_count / file_total : 0.0; }
-    [[nodiscard]] double reference_share() const {
-        return reference_total > 0.0 ? reference_count / reference_total : 0.0;
-    }
+/// A photon off every surface, as the report lists it.
+struct off_surface_photon {
+    std::size_t line = 0;    ///< 1-based, in its file
+    dvec3 position{0.0};
+    double distance = 0.0;   ///< to the nearest surface (in double)
+    std::string nearest;     ///< that surface's name
+    double tolerance = 0.0;  ///< the tolerance at the photon
 };
 
 /// Counts of one kind of photon.
@@ -81,23 +61,62 @@ struct kind_counts {
     std::vector<std::size_t> per_surface; ///< by surface index
     std::size_t reference_photons = 0;
     std::vector<std::size_t> reference_per_surface;
+    std::vector<off_surface_photon> first_off; ///< the first few photons off every surface (<= 5)
 };
 
-/// The verdict.
-struct check_report {
-    bool pass = false;
-    std::vector<std::string> reasons; ///< why it failed, one sentence each
-    std::vector<likely_cause> causes; ///< known mistakes whose signature the failure has
-    std::vector<test_line> tests;
-    std::vector<feature> features;
+/// One statistical test of the family.
+struct test_line {
+    std::string name;
+    stats::chi_square_result outcome;
+    bool rejected = false;
+};
+
+/// The caustic centroids on the main caustic surface (within the reference's central 98% box).
+struct centroids {
+    std::string surface;
+    dvec3 file{0.0}, reference{0.0};
+};
+
+/// A surface as the report names it.
+struct surface_summary {
+    std::string name;
+    bool is_plane = true;
+};
+
+/// The judgement, everything a report says.
+struct check_result {
+    std::string scene_file;
+    std::vector<surface_summary> surfaces;
+    std::size_t lights = 0;
+    check_options options;
     kind_counts caustic, global;
-    double per_test_level = 0.0;
-    std::string text; ///< the readable report, ending in PASS or FAIL
+    std::vector<test_line> tests;
+    double per_test_level = 0.0;          ///< Sidak level of each test
+    std::optional<centroids> focus;       ///< when the caustic has a focus on a plane
+    diagnostic_features features;
+    bool pass = false;
+    std::vector<std::string> reasons;     ///< why it failed, one sentence each
+    std::vector<likely_cause> causes;     ///< known mistakes whose signature the failure has
 };
 
-/// Judges the photons against the scene. Throws `parse_error` for a scene it cannot judge (a mesh
-/// object, no light).
-[[nodiscard]] check_report check_photons(const scene_description& scene, const std::vector<dvec3>& caustic,
+/// The reference: the library's spec run, placed on the surfaces.
+struct reference_photons {
+    placed_photons caustic, global;
+};
+
+/// Step 2: at least `caustic_count` caustic and `global_count` global reference photons (the
+/// options' reference_size at least), seed and bounce limit from the options.
+[[nodiscard]] reference_photons run_reference(const scene_description& scene, const check_options& options,
+                                              std::size_t caustic_count, std::size_t global_count);
+
+/// Judges the photons against a reference run before (with at least the files' counts). Throws
+/// `parse_error` for a scene it cannot judge (a mesh object, no light).
+[[nodiscard]] check_result check_photons(const scene_description& scene, const reference_photons& reference,
+                                         const std::vector<dvec3>& caustic, const std::vector<dvec3>& global,
+                                         const check_options& options = {});
+
+/// Runs the reference, then judges.
+[[nodiscard]] check_result check_photons(const scene_description& scene, const std::vector<dvec3>& caustic,
                                          const std::vector<dvec3>& global, const check_options& options = {});
 
 } // namespace photon::check

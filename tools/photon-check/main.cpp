@@ -1,10 +1,11 @@
-// photon-check SCENE --caustic FILE --global FILE [--seed S]: judges photon files (`x y z` a
-// line) written by any implementation of the assignment against the library's own spec run, and
+// photon-check SCENE --caustic FILE --global FILE [--seed S] [--json]: judges photon files (`x y z`
+// a line) written by any implementation of the assignment against the library's own spec run, and
 // prints a readable report ending in PASS or FAIL (with reasons, and the likely cause where the
-// failure has the signature of a known mistake).
-// Exit status: 0 pass, 1 fail, 2 bad input (an unreadable or malformed scene or photon file,
-// named by FILE:LINE:COLUMN, or a bad argument).
+// failure has the signature of a known mistake), or the same result as JSON.
+// Exit status: 0 pass, 1 fail, 2 bad input (a bad argument, an unreadable or malformed scene or
+// photon file, named by FILE:LINE:COLUMN), found before any photon is traced.
 #include "check.hpp"
+#include "report.hpp"
 
 #include <photon/io/photon_file.hpp>
 #include <photon/scene/parser.hpp>
@@ -18,16 +19,22 @@
 int main(int argc, char** argv) {
     std::string scene_path, caustic_path, global_path;
     photon::check::check_options options;
-    bool lenient = false;
-    bool quiet = false;
+    bool lenient = false, quiet = false, json = false;
     CLI::App app{"Judges caustic and global photon files against a scene: every photon must lie on a surface, "
                  "and the distributions must match the library's own spec run (two-sample tests)."};
-    app.add_option("scene", scene_path, "scene file (e.g. scenes/airball.txt)")->required();
-    app.add_option("--caustic", caustic_path, "caustic photon file, one 'x y z' a line")->required();
-    app.add_option("--global", global_path, "global photon file, one 'x y z' a line")->required();
-    app.add_option("--seed", options.seed, "seed of the reference spec run")->capture_default_str();
+    app.add_option("scene", scene_path, "scene file (e.g. scenes/airball.txt)")->required()->check(CLI::ExistingFile);
+    app.add_option("--caustic", caustic_path, "caustic photon file, one 'x y z' a line")
+        ->required()
+        ->check(CLI::ExistingFile);
+    app.add_option("--global", global_path, "global photon file, one 'x y z' a line")->required()->check(CLI::ExistingFile);
+    // NonNegativeNumber: without it "-1" would wrap to 2^64 - 1.
+    app.add_option("--seed", options.seed, "seed of the reference spec run (0 to 2^64 - 1)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     app.add_option("--reference", options.reference_size,
-                   "reference photons of each kind (at least the file's count)")->capture_default_str();
+                   "reference photons of each kind (at least the file's count; 1 to 10^8)")
+        ->check(CLI::Range(std::size_t(1), std::size_t(100'000'000)))
+        ->capture_default_str();
     app.add_option("--alpha", options.alpha, "family-wise significance level of the tests")
         ->check(CLI::Range(1e-12, 0.5))
         ->capture_default_str();
@@ -35,9 +42,12 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     app.add_flag("--lenient", lenient, "skip unknown words in the scene with a warning");
-    app.add_flag("--quiet", quiet, "print only the verdict and its reasons");
+    auto* quiet_flag = app.add_flag("--quiet", quiet, "print only the verdict and its reasons");
+    app.add_flag("--json", json, "print the result as one JSON object (for scripts)")->excludes(quiet_flag);
     try {
         app.parse(argc, argv);
+        if (const std::string bad = photon::check::invalid_option(options); !bad.empty())
+            throw CLI::ValidationError(bad);
     } catch (const CLI::ParseError& e) {
         const int status = app.exit(e);
         return status == 0 ? 0 : 2;
@@ -49,18 +59,12 @@ int main(int argc, char** argv) {
         const auto global = photon::read_positions(global_path);
         options.caustic_label = caustic_path;
         options.global_label = global_path;
-        const auto report = photon::check::check_photons(description, caustic, global, options);
-        if (quiet) {
-            const auto at = report.text.rfind(report.pass ? "PASS" : "FAIL");
-            std::fputs(report.text.c_str() + (at == std::string::npos ? 0 : at), stdout);
-        } else {
-            std::fputs(report.text.c_str(), stdout);
-        }
-        return report.pass ? 0 : 1;
-    } catch (const photon::parse_error& e) {
-        std::fprintf(stderr, "photon-check: %s\n", e.what());
-        return 2;
+        const auto result = photon::check::check_photons(description, caustic, global, options);
+        const std::string report = json ? photon::check::json_report(result) : photon::check::text_report(result, quiet);
+        std::fputs(report.c_str(), stdout);
+        return result.pass ? 0 : 1;
     } catch (const std::exception& e) {
+        // parse_error (a scene or photon file, FILE:LINE:COLUMN) and I/O errors alike: bad input.
         std::fprintf(stderr, "photon-check: %s\n", e.what());
         return 2;
     }

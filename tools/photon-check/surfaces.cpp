@@ -108,4 +108,12 @@ std::size_t surface_of(const std::vector<surface>& surfaces, const dvec3& x) {
     return best;
 }
 
+placed_photons place_photons(const std::vector<surface>& surfaces, const std::vector<dvec3>& points) {
+    placed_photons out;
+    out.points = points;
+    out.surface.reserve(points.size());
+    for (const dvec3& x : points) out.surface.push_back(surface_of(surfaces, x));
+    return out;
+}
+
 } // namespace photon::check

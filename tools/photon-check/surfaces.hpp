@@ -66,4 +66,13 @@ inline constexpr std::size_t no_surface = static_cast<std::size_t>(-1);
 /// double; `no_surface` when there is none.
 [[nodiscard]] std::size_t surface_of(const std::vector<surface>& surfaces, const dvec3& x);
 
+/// Photons of one kind placed on the scene's surfaces.
+struct placed_photons {
+    std::vector<dvec3> points;
+    std::vector<std::size_t> surface; ///< per point, or no_surface
+};
+
+/// The surface each photon is on (`surface_of` for each).
+[[nodiscard]] placed_photons place_photons(const std::vector<surface>& surfaces, const std::vector<dvec3>& points);
+
 } // namespace photon::check
