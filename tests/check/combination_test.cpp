@@ -1,7 +1,11 @@
 // photon-check's diagnosis when mistakes combine: every pair of the six simulated mistakes
 // (mistakes.hpp) and the triple seen in real student files (Snell's law + plane hits at z > 0
-// ignored + downward emission). The report must name every mistake present and no absent one.
-// Family level 0.001 (the tool's default), reference seed 1, file seed 11, n photons of each kind.
+// ignored + downward emission). The report must fail the files and name every mistake present and
+// no absent one, except where a present mistake is masked by another (`unnamed` below, with the
+// reason; docs/conformance.md). Family level 0.001 (the tool's default), reference seed 1, file
+// seed 11, 50,000 photons of each kind: the weakest signature, the distance cap's, then has
+// |z| >= 8.4 where the naming threshold is 4 (at 30,000 it is 6.7; see docs/conformance.md for
+// the derivation of the size).
 #include "support.hpp"
 
 #include <catch2/catch.hpp>
@@ -22,7 +26,7 @@ struct simulated {
     void (*set)(test::mistakes&);
 };
 
-// The cap a public implementation used (`dis > 100`), tested before the segment is added.
+// The cap is the one a public implementation used (`dis > 100`), tested before the segment is added.
 const simulated six[] = {
     {"Snell", check::mistake::snell_refraction, [](test::mistakes& m) { m.snell_refraction = true; }},
     {"downward", check::mistake::downward_emission, [](test::mistakes& m) { m.downward_emission = true; }},
@@ -30,6 +34,24 @@ const simulated six[] = {
     {"opaque first hit", check::mistake::opaque_first_hit, [](test::mistakes& m) { m.opaque_first_hit_sticks = true; }},
     {"negated reflect", check::mistake::negated_reflect, [](test::mistakes& m) { m.negated_reflect = true; }},
     {"cap 100", check::mistake::distance_cap, [](test::mistakes& m) { m.distance_cap_before_segment = 100.0; }},
+};
+
+/// A present mistake the report cannot name when another is present too, and why.
+struct unnamed {
+    check::mistake present, with;
+    const char* reason;
+};
+const unnamed masked[] = {
+    {check::mistake::distance_cap, check::mistake::downward_emission,
+     "masked physically: the cap cuts paths that travel 100 before a bounce, which are mostly upward ones "
+     "(the infinite walls high up); emitted downward, photons meet the floor first, so the cap cuts 9% of "
+     "the far photons instead of 31% (ratio 0.91 against a reference emitting downward, z -2.8, where "
+     "the signature needs 0.85 and |z| > 4)"},
+    {check::mistake::distance_cap, check::mistake::negated_reflect,
+     "not separable by photon-check yet: negated reflect thins the far field itself (2.50% -> 2.16%) and "
+     "photon-check cannot simulate it in a reference run (it needs a hook in the tracer's path walk), so "
+     "the cap's signature (then 1.63%) cannot be told from it; named with a reference that reflects "
+     "negated, it would be (ratio 0.75)"},
 };
 
 constexpr std::uint64_t file_seed = 11;
@@ -43,12 +65,22 @@ std::string names(const std::vector<check::mistake>& v) {
 
 void judge_combination(const std::vector<const simulated*>& present) {
     test::mistakes m;
-    std::string label;
-    std::vector<check::mistake> expected;
+    std::string label, why;
+    std::vector<check::mistake> ids, expected;
     for (const auto* s : present) {
         s->set(m);
         label += std::string(label.empty() ? "" : " + ") + s->name;
-        expected.push_back(s->id);
+        ids.push_back(s->id);
+    }
+    const auto has = [&](check::mistake x) { return std::find(ids.begin(), ids.end(), x) != ids.end(); };
+    for (check::mistake x : ids) {
+        bool hidden = false;
+        for (const unnamed& u : masked)
+            if (u.present == x && has(u.with)) {
+                hidden = true;
+                why += std::string(check::describe(x)) + " not named: " + u.reason;
+            }
+        if (!hidden) expected.push_back(x);
     }
     const auto report = test::judge(test::mistaken_run(m, photons, file_seed));
     std::vector<check::mistake> named;
@@ -56,10 +88,11 @@ void judge_combination(const std::vector<const simulated*>& present) {
     std::sort(expected.begin(), expected.end());
     std::sort(named.begin(), named.end());
     INFO(label << " (" << photons << " photons of each kind, file seed " << file_seed << ", reference seed "
-               << test::reference_seed << ")\n" << check::text_report(report));
+               << test::reference_seed << ")\n" << why << "\n" << check::text_report(report));
     CHECK_FALSE(report.pass);
     CHECK(names(named) == names(expected));
     std::printf("%-36s named: %s\n", label.c_str(), names(named).c_str());
+    if (!why.empty()) std::printf("    %s\n", why.c_str());
     test::print_features(report);
 }
 

@@ -91,9 +91,15 @@ inline check::check_result judge(const photon_files& f) {
 
 /// Prints the diagnostic features of a result (file share, reference share, z), for the docs.
 inline void print_features(const check::check_result& r) {
-    for (const check::proportion* f : r.features.all())
-        std::printf("    %-76s %7.3f%% %7.3f%% z %7.1f\n", f->name.c_str(), 100.0 * f->file_share(),
-                    100.0 * f->reference_share(), f->z);
+    const auto table = [](const check::diagnostic_features& features) {
+        for (const check::proportion* f : features.all())
+            std::printf("    %-84s %7.3f%% %7.3f%% z %7.1f\n", f->name.c_str(), 100.0 * f->file_share(),
+                        100.0 * f->reference_share(), f->z);
+    };
+    table(r.features);
+    if (!r.features_given_simulated) return;
+    std::printf("  against a reference that makes the simulated mistakes too:\n");
+    table(*r.features_given_simulated);
 }
 
 } // namespace photon::test

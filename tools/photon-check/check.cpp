@@ -1,6 +1,7 @@
 // photon-check's judgement: the reference run, the tests, and the result they add up to. See
 // check.hpp for what is decided how; diagnosis.cpp names the mistakes, report.cpp writes the result.
 #include "check.hpp"
+#include "simulated.hpp"
 
 #include <photon/core/parse_error.hpp>
 #include <photon/scene/build.hpp>
@@ -261,17 +262,47 @@ std::vector<dvec3> positions(const auto& photons) {
 
 } // namespace
 
-reference_photons run_reference(const scene_description& description, const check_options& options,
-                                std::size_t caustic_count, std::size_t global_count) {
-    const std::vector<surface> surfaces = surfaces_of(description);
-    const traced_scene scene = make_scene<traced_scene>(description);
-    if (scene.lights().empty())
-        throw parse_error({description.file, 0, 0}, "the scene has no light: no photon can exist");
-    photon_tracer<traced_scene, spec_bundle> tracer(scene, {.seed = options.seed, .max_bounce = options.max_bounce});
+bool can_simulate(mistake m) noexcept {
+    return m == mistake::downward_emission || m == mistake::front_plane_hits_ignored;
+}
+
+namespace {
+
+template <class Bundle, class Scene>
+reference_photons trace_reference(const Scene& scene, const std::vector<surface>& surfaces, const check_options& options,
+                                  std::size_t caustic_count, std::size_t global_count) {
+    photon_tracer<Scene, Bundle> tracer(scene, {.seed = options.seed, .max_bounce = options.max_bounce});
     reference_photons out;
     out.caustic = place_photons(surfaces, positions(tracer.shoot_caustic(std::max(caustic_count, options.reference_size)).photons));
     out.global = place_photons(surfaces, positions(tracer.shoot_global(std::max(global_count, options.reference_size)).photons));
     return out;
+}
+
+template <class Scene>
+reference_photons trace_reference_over(const Scene& scene, const std::vector<surface>& surfaces,
+                                       const check_options& options, std::size_t caustic_count,
+                                       std::size_t global_count, bool downward) {
+    if (downward)
+        return trace_reference<spec_bundle::with_directions<downward_emission>>(scene, surfaces, options, caustic_count,
+                                                                                global_count);
+    return trace_reference<spec_bundle>(scene, surfaces, options, caustic_count, global_count);
+}
+
+} // namespace
+
+reference_photons run_reference(const scene_description& description, const check_options& options,
+                                std::size_t caustic_count, std::size_t global_count,
+                                const std::vector<mistake>& simulate) {
+    const std::vector<surface> surfaces = surfaces_of(description);
+    const traced_scene scene = make_scene<traced_scene>(description);
+    if (scene.lights().empty())
+        throw parse_error({description.file, 0, 0}, "the scene has no light: no photon can exist");
+    const auto makes = [&](mistake m) { return std::find(simulate.begin(), simulate.end(), m) != simulate.end(); };
+    const bool downward = makes(mistake::downward_emission);
+    if (makes(mistake::front_plane_hits_ignored))
+        return trace_reference_over(front_blind<traced_scene>(scene), surfaces, options, caustic_count, global_count,
+                                    downward);
+    return trace_reference_over(scene, surfaces, options, caustic_count, global_count, downward);
 }
 
 check_result check_photons(const scene_description& description, const std::vector<dvec3>& caustic,
@@ -326,7 +357,25 @@ check_result check_photons(const scene_description& description, const reference
     if (caustic_tests.focus) disc = caustic_tests.focus->disc;
     r.features = measure_features({description, surfaces, scene, caustic, global, reference.caustic, reference.global, disc});
     r.pass = r.reasons.empty();
-    if (!r.pass) r.causes = diagnose(r.features);
+    if (r.pass) return r;
+    r.causes = diagnose(r.features);
+    // Explain away: what the named mistakes photon-check can simulate do is taken out by a
+    // reference that makes them too, and the other signatures are looked for against it.
+    std::vector<likely_cause> explained;
+    for (const likely_cause& c : r.causes)
+        if (can_simulate(c.what)) {
+            explained.push_back(c);
+            r.simulated.push_back(c.what);
+        }
+    if (r.simulated.empty()) return r;
+    const reference_photons given =
+        run_reference(description, options, caustic_points.size(), global_points.size(), r.simulated);
+    r.features_given_simulated =
+        measure_features({description, surfaces, scene, caustic, global, given.caustic, given.global, disc});
+    r.causes = explained;
+    for (likely_cause& c : diagnose(*r.features_given_simulated, r.simulated)) r.causes.push_back(std::move(c));
+    std::sort(r.causes.begin(), r.causes.end(),
+              [](const likely_cause& a, const likely_cause& b) { return a.what < b.what; });
     return r;
 }
 

@@ -15,7 +15,10 @@
 ///    reference's central 98% box). The family of tests has level `alpha` (Sidak: each test at
 ///    1 - (1 - alpha)^(1/m));
 /// 4. `measure_features` and `diagnose` (diagnosis.hpp): a failure whose signature matches a
-///    known mistake (spec-notes, "Not reproduced") names it.
+///    known mistake (spec-notes, "Not reproduced") names it. When a mistake photon-check can
+///    simulate is named (simulated.hpp: downward emission, z > 0 plane hits ignored), the others
+///    are looked for again against a reference that makes it too, so that one mistake's effect
+///    is not read as another's.
 #include "diagnosis.hpp"
 #include "surfaces.hpp"
 
@@ -93,7 +96,10 @@ struct check_result {
     std::vector<test_line> tests;
     double per_test_level = 0.0;          ///< Sidak level of each test
     std::optional<centroids> focus;       ///< when the caustic has a focus on a plane
-    diagnostic_features features;
+    diagnostic_features features;         ///< against the spec run
+    /// The mistakes simulated in a second reference run, and the features against it (when any).
+    std::vector<mistake> simulated;
+    std::optional<diagnostic_features> features_given_simulated;
     bool pass = false;
     std::vector<std::string> reasons;     ///< why it failed, one sentence each
     std::vector<likely_cause> causes;     ///< known mistakes whose signature the failure has
@@ -105,9 +111,14 @@ struct reference_photons {
 };
 
 /// Step 2: at least `caustic_count` caustic and `global_count` global reference photons (the
-/// options' reference_size at least), seed and bounce limit from the options.
+/// options' reference_size at least), seed and bounce limit from the options; `simulate`: the
+/// mistakes of simulated.hpp to make (others are ignored).
 [[nodiscard]] reference_photons run_reference(const scene_description& scene, const check_options& options,
-                                              std::size_t caustic_count, std::size_t global_count);
+                                              std::size_t caustic_count, std::size_t global_count,
+                                              const std::vector<mistake>& simulate = {});
+
+/// Whether photon-check can simulate the mistake in a reference run.
+[[nodiscard]] bool can_simulate(mistake m) noexcept;
 
 /// Judges the photons against a reference run before (with at least the files' counts). Throws
 /// `parse_error` for a scene it cannot judge (a mesh object, no light).

@@ -201,7 +201,8 @@ diagnostic_features measure_features(const feature_inputs& in) {
 ///   quantile fewer than 0.85 of its share. Downward emission, z > 0 hits ignored and negated
 ///   reflect change the global paths and thin the far field themselves, which masks the cap's
 ///   only signature: with any of them named, the cap is not (docs/conformance.md).
-std::vector<likely_cause> diagnose(const diagnostic_features& f) {
+std::vector<likely_cause> diagnose(const diagnostic_features& f, const std::vector<mistake>& given) {
+    const auto look_for = [&](mistake m) { return std::find(given.begin(), given.end(), m) == given.end(); };
     const auto usable = [](const proportion& p) { return p.reference_count >= min_reference_count; };
     const auto lower = [&](const proportion& p, double ratio) {
         return usable(p) && p.z < -signature_z && p.file_share() < ratio * p.reference_share();
@@ -214,24 +215,30 @@ std::vector<likely_cause> diagnose(const diagnostic_features& f) {
                       100.0 * p.file_share(), 100.0 * p.reference_share(), p.z);
     };
     std::vector<likely_cause> causes;
-    if (lower(f.caustic_front, 0.1)) causes.push_back({mistake::front_plane_hits_ignored, shares(f.caustic_front)});
-    else if (lower(f.global_front, 0.1)) causes.push_back({mistake::front_plane_hits_ignored, shares(f.global_front)});
-    // Global paths changed by something other than a cap: a named mistake that changes them, or
-    // the behind-mirror share off by the factor the negated-reflect signature uses, either way
-    // (a different diffuse law, e.g.); the cap cuts only paths that went 100 before a bounce,
-    // which crossings of a mirror next to the room rarely are.
-    const bool behind_mirror_changed =
-        usable(f.global_behind_mirror) && std::fabs(f.global_behind_mirror.z) > signature_z &&
-        (f.global_behind_mirror.file_share() > 1.5 * f.global_behind_mirror.reference_share() ||
-         f.global_behind_mirror.file_share() < f.global_behind_mirror.reference_share() / 1.5);
-    const bool global_paths_changed = !causes.empty() || lower(f.global_above_light, 0.5) || behind_mirror_changed;
-    if (!global_paths_changed && lower(f.global_far, 0.85)) causes.push_back({mistake::distance_cap, shares(f.global_far)});
-    if (higher(f.caustic_direct, 2.0, 0.10)) causes.push_back({mistake::opaque_first_hit, shares(f.caustic_direct)});
-    if (higher(f.global_behind_mirror, 1.5, 0.0))
-        causes.push_back({mistake::negated_reflect, shares(f.global_behind_mirror)});
-    if (lower(f.global_above_light, 0.5)) causes.push_back({mistake::downward_emission, shares(f.global_above_light)});
+    const auto name = [&](mistake m, std::string evidence) {
+        if (look_for(m)) causes.push_back({m, std::move(evidence)});
+    };
+    if (lower(f.caustic_front, 0.1)) name(mistake::front_plane_hits_ignored, shares(f.caustic_front));
+    else if (lower(f.global_front, 0.1)) name(mistake::front_plane_hits_ignored, shares(f.global_front));
+    const bool downward = lower(f.global_above_light, 0.5);
+    const bool negated = higher(f.global_behind_mirror, 1.5, 0.0);
+    // Global paths changed by something other than a cap: a mistake that changes them, or the
+    // behind-mirror share off by the factor the negated-reflect signature uses, either way (a
+    // different diffuse law, e.g.); the cap cuts only paths that went 100 before a bounce, which
+    // crossings of a mirror next to the room rarely are.
+    const proportion& behind = f.global_behind_mirror;
+    const bool behind_changed = usable(behind) && std::fabs(behind.z) > signature_z &&
+                                (behind.file_share() > 1.5 * behind.reference_share() ||
+                                 behind.file_share() < behind.reference_share() / 1.5);
+    const bool front = !causes.empty();
+    if (!front && !(downward && look_for(mistake::downward_emission)) && !negated && !behind_changed &&
+        lower(f.global_far, 0.85))
+        name(mistake::distance_cap, shares(f.global_far));
+    if (higher(f.caustic_direct, 2.0, 0.10)) name(mistake::opaque_first_hit, shares(f.caustic_direct));
+    if (negated) name(mistake::negated_reflect, shares(f.global_behind_mirror));
+    if (downward) name(mistake::downward_emission, shares(f.global_above_light));
     if (f.caustic_near_focus && lower(*f.caustic_near_focus, 0.5))
-        causes.push_back({mistake::snell_refraction, shares(*f.caustic_near_focus) + "; the caustic is spread, not focused"});
+        name(mistake::snell_refraction, shares(*f.caustic_near_focus) + "; the caustic is spread, not focused");
     return causes;
 }
 

@@ -91,7 +91,9 @@ struct feature_inputs {
 /// Measures every feature.
 [[nodiscard]] diagnostic_features measure_features(const feature_inputs& in);
 
-/// The known mistakes whose signatures the features show, in the order of the enum.
-[[nodiscard]] std::vector<likely_cause> diagnose(const diagnostic_features& f);
+/// The known mistakes whose signatures the features show, in the order of the enum. Mistakes in
+/// `given` are already known (the reference made them too): they are not looked for, and do not
+/// count as other changes.
+[[nodiscard]] std::vector<likely_cause> diagnose(const diagnostic_features& f, const std::vector<mistake>& given = {});
 
 } // namespace photon::check

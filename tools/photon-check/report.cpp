@@ -73,11 +73,20 @@ std::string text_report(const check_result& r, bool quiet) {
                       r.focus->reference.y, r.focus->reference.z, glm::length(r.focus->file - r.focus->reference));
     out += "\n";
 
+    const auto table = [&](const diagnostic_features& features) {
+        for (const proportion* f : features.all())
+            out += format("  %-80s %8.4f%% %8.4f%%  z %7.1f\n", f->name.c_str(), 100.0 * f->file_share(),
+                          100.0 * f->reference_share(), f->z);
+        out += "\n";
+    };
     out += "diagnostics (file vs reference):\n";
-    for (const proportion* f : r.features.all())
-        out += format("  %-72s %8.4f%% %8.4f%%  z %7.1f\n", f->name.c_str(), 100.0 * f->file_share(),
-                      100.0 * f->reference_share(), f->z);
-    out += "\n";
+    table(r.features);
+    if (r.features_given_simulated) {
+        std::string made;
+        for (mistake m : r.simulated) made += (made.empty() ? "" : "; ") + std::string(describe(m));
+        out += "diagnostics against a spec run that makes the named mistakes photon-check can simulate (" + made + "):\n";
+        table(*r.features_given_simulated);
+    }
     return out + verdict(r);
 }
 
@@ -159,11 +168,17 @@ std::string json_report(const check_result& r) {
     if (r.focus)
         out += ", \"caustic_centroid\": {\"surface\": " + quoted(r.focus->surface) + ", \"file\": " + point(r.focus->file) +
                ", \"reference\": " + point(r.focus->reference) + "}";
-    out += ", \"features\": " + array(r.features.all(), [](const proportion* f) {
-        return "{\"name\": " + quoted(f->name) + ", \"file_count\": " + number(f->file_count) + ", \"file_total\": " +
-               number(f->file_total) + ", \"reference_count\": " + number(f->reference_count) +
-               ", \"reference_total\": " + number(f->reference_total) + ", \"z\": " + number(f->z) + "}";
-    });
+    const auto features = [](const diagnostic_features& all) {
+        return array(all.all(), [](const proportion* f) {
+            return "{\"name\": " + quoted(f->name) + ", \"file_count\": " + number(f->file_count) +
+                   ", \"file_total\": " + number(f->file_total) + ", \"reference_count\": " +
+                   number(f->reference_count) + ", \"reference_total\": " + number(f->reference_total) +
+                   ", \"z\": " + number(f->z) + "}";
+        });
+    };
+    out += ", \"features\": " + features(r.features);
+    out += ", \"simulated\": " + array(r.simulated, [](mistake m) { return quoted(identifier(m)); });
+    if (r.features_given_simulated) out += ", \"features_given_simulated\": " + features(*r.features_given_simulated);
     out += ", \"reasons\": " + array(r.reasons, [](const std::string& s) { return quoted(s); });
     out += ", \"causes\": " + array(r.causes, [](const likely_cause& c) {
         return "{\"mistake\": " + quoted(identifier(c.what)) + ", \"description\": " + quoted(describe(c.what)) +
