@@ -1,10 +1,13 @@
-// The photon-check executable: exit 0 on pass, 1 on fail, 2 on bad input with FILE:LINE:COLUMN.
+// The photon-check executable: exit 0 on pass, 1 on fail, 2 on bad input with FILE:LINE:COLUMN;
+// options refused before any work; --json output read back by a strict JSON reader.
+#include "json_reader.hpp"
 #include "support.hpp"
 
 #include <photon/io/photon_file.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -92,4 +95,101 @@ TEST_CASE("photon-check exits 0 on pass, 1 on fail, 2 on bad input", "[check][cl
         CHECK(run(dir, scene + " --caustic " + (dir / "caustic.txt").string()).status == 2);
     }
     fs::remove_all(dir);
+}
+
+TEST_CASE("photon-check refuses bad options before any work, with exit 2", "[check][cli]") {
+    const fs::path dir = fs::temp_directory_path() / ("photon-check-options-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt";
+    std::ofstream(dir / "caustic.txt") << "4 -0.2 -1\n";
+    std::ofstream(dir / "global.txt") << "1 -0.2 1\n";
+    const std::string both = " --caustic " + (dir / "caustic.txt").string() + " --global " + (dir / "global.txt").string();
+    struct bad {
+        std::string arguments, says;
+    };
+    const bad cases[] = {
+        {scene + both + " --seed -1", "--seed"},           // would wrap to 2^64 - 1 unchecked
+        {scene + both + " --seed 1.5", "--seed"},
+        {scene + both + " --reference 0", "--reference"},
+        {scene + both + " --alpha 0.7", "--alpha"},
+        {scene + both + " --alpha 0", "--alpha"},
+        {scene + both + " --max-bounce -1", "--max-bounce"},
+        {scene + both + " --json --quiet", "--json"},
+        {(dir / "missing-scene.txt").string() + both, "missing-scene.txt"},
+        {scene + " --caustic " + (dir / "none.txt").string() + " --global " + (dir / "global.txt").string(), "none.txt"},
+        {scene + both + " --no-such-option", "--no-such-option"},
+    };
+    for (const bad& c : cases) {
+        const auto r = run(dir, c.arguments);
+        INFO("photon-check " << c.arguments << "\nstdout: " << r.out << "\nstderr: " << r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.find(c.says) != std::string::npos);
+        CHECK(r.out.find("reference:") == std::string::npos); // no reference run, no report
+    }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("photon-check --json prints one JSON object with the result", "[check][cli][json]") {
+    const fs::path dir = fs::temp_directory_path() / ("photon-check-json-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt";
+    const std::string both = " --caustic " + (dir / "caustic.txt").string() + " --global " + (dir / "global.txt").string();
+
+    SECTION("a pass") {
+        const auto files = test::library_run<photon::spec_bundle>(test::airball_scene(), 20'000, 3);
+        write(dir / "caustic.txt", files.caustic);
+        write(dir / "global.txt", files.global);
+        const auto r = run(dir, scene + both + " --json");
+        INFO(r.out << r.err);
+        CHECK(r.status == 0);
+        const test::json j = test::parse_json(r.out);
+        CHECK(j["pass"].boolean());
+        CHECK(j["seed"].number() == 1.0);
+        CHECK(j["alpha"].number() == 0.001);
+        CHECK(j["caustic"]["photons"].number() == 20'000.0);
+        CHECK(j["global"]["off_surface"].number() == 0.0);
+        CHECK(j["global"]["per_surface"]["floor"]["file"].number() > 0.0);
+        REQUIRE(j["tests"].items().size() == 7);
+        for (const auto& t : j["tests"].items()) {
+            CHECK_FALSE(t["rejected"].boolean());
+            CHECK(t["p"].number() >= j["per_test_level"].number());
+        }
+        CHECK(j["features"].items().size() >= 7);
+        CHECK(j["causes"].items().empty());
+        CHECK(j["reasons"].items().empty());
+    }
+    SECTION("a fail with its causes, and photons off every surface") {
+        auto files = test::mistaken_run({.snell_refraction = true, .downward_emission = true}, 20'000, 4);
+        // The first global photon on the floor (y = -0.2) lifted off it.
+        std::size_t lifted = 0;
+        while (std::fabs(files.global[lifted].y + 0.2) > 1e-9) ++lifted;
+        files.global[lifted].y += 1e-3;
+        write(dir / "caustic.txt", files.caustic);
+        write(dir / "global.txt", files.global);
+        const auto r = run(dir, scene + both + " --json");
+        INFO(r.out << r.err);
+        CHECK(r.status == 1);
+        const test::json j = test::parse_json(r.out);
+        CHECK_FALSE(j["pass"].boolean());
+        CHECK(j["global"]["off_surface"].number() == 1.0);
+        REQUIRE(j["global"]["first_off_surface"].items().size() == 1);
+        CHECK(j["global"]["first_off_surface"].items()[0]["line"].number() == double(lifted + 1));
+        CHECK(j["global"]["first_off_surface"].items()[0]["position"].items().size() == 3);
+        std::vector<std::string> causes;
+        for (const auto& c : j["causes"].items()) causes.push_back(c["mistake"].string());
+        CHECK(causes == std::vector<std::string>{"downward_emission", "snell_refraction"});
+        CHECK(j["simulated"].items().size() == 1);
+        CHECK(j.has("features_given_simulated"));
+        CHECK_FALSE(j["reasons"].items().empty());
+    }
+    fs::remove_all(dir);
+}
+
+TEST_CASE("the JSON reader the tests use is strict", "[check][json]") {
+    const test::json j = test::parse_json(R"({"a": [1, -2.5e3, true, null], "b": "x\"y\u0041"})");
+    CHECK(j["a"].items()[1].number() == -2500.0);
+    CHECK(j["a"].items()[3].is_null());
+    CHECK(j["b"].string() == "x\"yA");
+    for (const char* bad : {"{", "[1,]", "{\"a\" 1}", "01", "1.", "nan", "\"tab\there\"", "{} {}", "inf"})
+        CHECK_THROWS(test::parse_json(bad));
 }

@@ -13,8 +13,48 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
+
+namespace {
+
+/// A whole number from 0 to 2^64 - 1, written in decimal digits only (so "-1" cannot wrap).
+const CLI::Validator whole_64(
+    [](std::string& text) -> std::string {
+        const std::string largest = "18446744073709551615";
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || text.size() > largest.size() || (text.size() == largest.size() && text > largest))
+            return "expected a whole number from 0 to " + largest + ", got '" + text + "'";
+        return {};
+    },
+    "0..2^64-1");
+
+/// A whole number (decimal digits only) in [lo, hi].
+CLI::Validator whole_in(unsigned long long lo, unsigned long long hi, const std::string& bounds) {
+    return CLI::Validator(
+        [=](std::string& text) -> std::string {
+            const bool digits = !text.empty() && text.size() <= 18 && text.find_first_not_of("0123456789") == std::string::npos;
+            const unsigned long long x = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+            return digits && x >= lo && x <= hi ? std::string()
+                                                : "expected a whole number in " + bounds + ", got '" + text + "'";
+        },
+        bounds);
+}
+
+/// A number in (lo, hi], with the bounds in the message as written.
+CLI::Validator number_in(double lo, double hi, const std::string& bounds) {
+    return CLI::Validator(
+        [=](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double x = std::strtod(text.c_str(), &end);
+            const bool ok = !text.empty() && *end == '\0' && x > lo && x <= hi;
+            return ok ? std::string() : "expected a number in " + bounds + ", got '" + text + "'";
+        },
+        bounds);
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     std::string scene_path, caustic_path, global_path;
@@ -27,19 +67,19 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     app.add_option("--global", global_path, "global photon file, one 'x y z' a line")->required()->check(CLI::ExistingFile);
-    // NonNegativeNumber: without it "-1" would wrap to 2^64 - 1.
+    // Checked as text: CLI11 alone would read "-1" into an unsigned seed as 2^64 - 1.
     app.add_option("--seed", options.seed, "seed of the reference spec run (0 to 2^64 - 1)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(whole_64)
         ->capture_default_str();
     app.add_option("--reference", options.reference_size,
                    "reference photons of each kind (at least the file's count; 1 to 10^8)")
-        ->check(CLI::Range(std::size_t(1), std::size_t(100'000'000)))
+        ->check(whole_in(1, 100'000'000, "[1, 10^8]"))
         ->capture_default_str();
     app.add_option("--alpha", options.alpha, "family-wise significance level of the tests")
-        ->check(CLI::Range(1e-12, 0.5))
+        ->check(number_in(0.0, 0.5, "(0, 0.5]"))
         ->capture_default_str();
     app.add_option("--max-bounce", options.max_bounce, "the reference run's bounce limit")
-        ->check(CLI::Range(0, 1000))
+        ->check(whole_in(0, 1000, "[0, 1000]"))
         ->capture_default_str();
     app.add_flag("--lenient", lenient, "skip unknown words in the scene with a warning");
     auto* quiet_flag = app.add_flag("--quiet", quiet, "print only the verdict and its reasons");
