@@ -36,7 +36,7 @@ const char* identifier(mistake m) noexcept {
 
 std::vector<const proportion*> diagnostic_features::all() const {
     std::vector<const proportion*> out{&caustic_front,  &global_front,         &global_above_light,
-                                       &caustic_direct, &global_behind_mirror, &global_sphere_shadow, &global_far};
+                                       &caustic_direct, &global_behind_mirror, &global_far};
     if (caustic_near_focus) out.push_back(&*caustic_near_focus);
     return out;
 }
@@ -141,25 +141,6 @@ diagnostic_features measure_features(const feature_inputs& in) {
     // Negated reflect: a mirror bounce off a plane crosses it.
     f.global_behind_mirror = measure("global photons: behind a mirror plane (Ks > 0)", in.global, in.global_reference,
                                      every, behind_mirror);
-    // Negated reflect on a sphere: the mirror bounce enters it and the next one leaves on the far
-    // side, so photons reach the sphere's shadow. Below the light and at z <= 0, which downward
-    // emission and the z > 0 mistake leave lit the same way.
-    const auto in_sphere_shadow = [&](const dvec3& x, std::size_t on) {
-        for (const auto& l : lights) {
-            const dvec3 to = x - l.location;
-            const double distance = glm::length(to);
-            if (!(distance > 0.0)) continue;
-            const auto h = in.scene.closest_hit(ray_t(l.location, to / distance));
-            if (!h || h->surface == on || h->t >= distance * (1.0 - 1e-6)) continue;
-            const surface& blocker = surfaces[h->surface];
-            if (!blocker.is_plane() && in.description.materials[blocker.material].ks() > 0.0) return true;
-        }
-        return false;
-    };
-    f.global_sphere_shadow = measure(
-        "global photons below the light at z <= 0: in the shadow of a sphere with Ks > 0", in.global,
-        in.global_reference, [&](const dvec3& x, std::size_t) { return x.z <= 0.0 && x.y < light_top; },
-        in_sphere_shadow);
     // The distance cap: paths longer than the cap are cut at their next bounce.
     std::vector<double> distances;
     for (const dvec3& x : in.global_reference.points) distances.push_back(light_distance(x));
@@ -198,9 +179,9 @@ diagnostic_features measure_features(const feature_inputs& in) {
 /// - Snell instead of the sign change: photons barely bend at ior ~ 1, so the focus spreads into
 ///   the object's shadow: fewer than half the reference's share within its median radius;
 /// - a distance cap tested before the segment is added: beyond the reference's 97.5% distance
-///   quantile fewer than 0.85 of its share. Downward emission, z > 0 hits ignored and negated
-///   reflect change the global paths and thin the far field themselves, which masks the cap's
-///   only signature: with any of them named, the cap is not (docs/conformance.md).
+///   quantile fewer than 0.85 of its share, and no other change of the global paths (a mistake
+///   that changes them thins the far field too; against a reference that makes the mistakes
+///   photon-check can simulate, those no longer count).
 std::vector<likely_cause> diagnose(const diagnostic_features& f, const std::vector<mistake>& given) {
     const auto look_for = [&](mistake m) { return std::find(given.begin(), given.end(), m) == given.end(); };
     const auto usable = [](const proportion& p) { return p.reference_count >= min_reference_count; };

@@ -64,7 +64,6 @@ struct diagnostic_features {
     proportion global_above_light;   ///< global photons lit directly at z <= 0: share above the highest light
     proportion caustic_direct;       ///< caustic photons: share lit directly by a light
     proportion global_behind_mirror; ///< global photons: share behind a mirror plane (Ks > 0)
-    proportion global_sphere_shadow; ///< global photons below the light at z <= 0: share in a mirror sphere's shadow
     proportion global_far;           ///< global photons: share beyond the reference's 97.5% distance from the lights
     std::optional<proportion> caustic_near_focus; ///< caustic photons not lit directly: share near the focus
     /// The features in report order.
