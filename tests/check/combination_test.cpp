@@ -92,6 +92,7 @@ void judge_combination(const std::vector<const simulated*>& present) {
     CHECK_FALSE(report.pass);
     CHECK(names(named) == names(expected));
     std::printf("%-36s named: %s\n", label.c_str(), names(named).c_str());
+    for (const auto& c : report.causes) std::printf("    %s: %s\n", check::identifier(c.what), c.evidence.c_str());
     if (!why.empty()) std::printf("    %s\n", why.c_str());
     test::print_features(report);
 }
