@@ -2,7 +2,7 @@
 // the physical bundle's output and photons moved off the surfaces, decides the tolerance exactly,
 // and names the likely cause of each known mistake of public implementations (simulated in
 // mistakes.hpp). Family level 0.001 (the tool's default), reference seed 1, file seeds below.
-#include "support.hpp"
+#include "judge.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -64,10 +64,29 @@ TEST_CASE("the spec tracer with no mistakes is the library's spec tracer", "[che
     CHECK(library.global == copy.global);
 }
 
+TEST_CASE("the policy mistakes are the library's tracer over those policies, alone and combined", "[check][mistakes]") {
+    // mistaken_run picks them from a value; the library's tracer takes them as types.
+    using snell = photon::spec_bundle::with_refraction<test::course_snell_refraction>;
+    using downward = photon::spec_bundle::with_directions<test::downward_directions>;
+    using both = snell::with_directions<test::downward_directions>;
+    const test::front_blind_scene<test::check_scene> blind(test::airball_scene());
+    const auto same = [](const test::photon_files& a, const test::photon_files& b) {
+        return a.caustic == b.caustic && a.global == b.global;
+    };
+    CHECK(same(test::mistaken_run({.snell_refraction = true}, 3000, 9), test::library_run<snell>(test::airball_scene(), 3000, 9)));
+    CHECK(same(test::mistaken_run({.downward_emission = true}, 3000, 9),
+               test::library_run<downward>(test::airball_scene(), 3000, 9)));
+    CHECK(same(test::mistaken_run({.front_plane_hits_ignored = true}, 3000, 9),
+               test::library_run<photon::spec_bundle>(blind, 3000, 9)));
+    CHECK(same(test::mistaken_run({.snell_refraction = true, .downward_emission = true, .front_plane_hits_ignored = true},
+                                  3000, 9),
+               test::library_run<both>(blind, 3000, 9)));
+}
+
 TEST_CASE("photon-check passes the library's spec output at other seeds", "[check][pass]") {
     for (std::uint64_t seed : {2u, 3u, 4u, 5u}) {
         const auto files = test::library_run<photon::spec_bundle>(test::airball_scene(), 30'000, seed);
-        const auto report = test::judge(files);
+        const auto report = test::judge_shared(files);
         INFO("file seed " << seed << ", reference seed " << test::reference_seed << "\n" << check::text_report(report));
         CHECK(report.pass);
         CHECK(report.caustic.off_surface == 0);
@@ -88,7 +107,7 @@ TEST_CASE("photon-check accepts files written with 6 significant digits", "[chec
                 std::snprintf(text, sizeof text, "%g", x[k]);
                 x[k] = std::strtod(text, nullptr);
             }
-    const auto report = test::judge(files);
+    const auto report = test::judge_shared(files);
     INFO(check::text_report(report));
     CHECK(report.caustic.off_surface == 0);
     CHECK(report.global.off_surface == 0);
@@ -114,7 +133,7 @@ TEST_CASE("photon-check fails photons moved off the surfaces", "[check][fail]") 
         const dvec3 n = surfaces[s].is_plane() ? surfaces[s].unit_normal : glm::normalize(x - surfaces[s].point);
         x += 0.5 * check::tolerance(x) * n;
     }
-    const auto report = test::judge(files);
+    const auto report = test::judge_shared(files);
     INFO(check::text_report(report));
     CHECK_FALSE(report.pass);
     CHECK(report.global.off_surface == moved);
@@ -128,7 +147,7 @@ TEST_CASE("photon-check fails photons moved off the surfaces", "[check][fail]") 
 
 TEST_CASE("photon-check fails the physical bundle's output", "[check][fail]") {
     const auto files = test::library_run<photon::physical_bundle>(test::airball_scene(), 30'000, 2);
-    const auto report = test::judge(files);
+    const auto report = test::judge_shared(files);
     INFO(check::text_report(report));
     std::printf("physical bundle, seed 2:\n");
     test::print_features(report);
@@ -185,7 +204,7 @@ TEST_CASE("photon-check names the likely cause of each known mistake", "[check][
         {"distance cap 100 before the segment", check::mistake::distance_cap, capped, 50'000},
     };
     for (const auto& c : cases) {
-        const auto report = test::judge(c.make(c.photons, 11));
+        const auto report = test::judge_shared(c.make(c.photons, 11));
         INFO(c.name << " (" << c.photons << " photons of each kind, seed 11)\n" << check::text_report(report));
         CHECK_FALSE(report.pass);
         REQUIRE(report.causes.size() == 1);

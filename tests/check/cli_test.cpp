@@ -1,7 +1,7 @@
 // The photon-check executable: exit 0 on pass, 1 on fail, 2 on bad input with FILE:LINE:COLUMN;
 // options refused before any work; --json output read back by a strict JSON reader.
 #include "json_reader.hpp"
-#include "support.hpp"
+#include "judge.hpp"
 
 #include <photon/io/photon_file.hpp>
 

@@ -6,7 +6,7 @@
 // seed 11, 50,000 photons of each kind: the weakest signature, the distance cap's, then has
 // |z| >= 8.4 where the naming threshold is 4 (at 30,000 it is 6.7; see docs/conformance.md for
 // the derivation of the size).
-#include "support.hpp"
+#include "judge.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -82,7 +82,7 @@ void judge_combination(const std::vector<const simulated*>& present) {
             }
         if (!hidden) expected.push_back(x);
     }
-    const auto report = test::judge(test::mistaken_run(m, photons, file_seed));
+    const auto report = test::judge_shared(test::mistaken_run(m, photons, file_seed));
     std::vector<check::mistake> named;
     for (const auto& c : report.causes) named.push_back(c.what);
     std::sort(expected.begin(), expected.end());

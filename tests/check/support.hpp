@@ -3,12 +3,10 @@
 #include "mistakes.hpp"
 
 #include <check.hpp>
-#include <report.hpp>
 
 #include <photon/scene/build.hpp>
 #include <photon/scene/parser.hpp>
 
-#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -72,34 +70,10 @@ inline photon_files mistaken_run(const mistakes& m, std::size_t n, std::uint64_t
 /// The reference seed the tests judge against (files come from other seeds).
 inline constexpr std::uint64_t reference_seed = 1;
 
-/// The checker's options in the tests: the tool's defaults, reference seed `reference_seed`.
-inline check::check_options judge_options() {
+inline check::check_report judge(const photon_files& f) {
     check::check_options o;
     o.seed = reference_seed;
-    return o;
-}
-
-/// The files judged on airball. The reference run (100,000 photons of each kind unless a file
-/// has more) is computed once and shared by the tests: it is what check_photons would compute.
-inline check::check_result judge(const photon_files& f) {
-    const check::check_options o = judge_options();
-    if (f.caustic.size() > o.reference_size || f.global.size() > o.reference_size)
-        return check::check_photons(airball(), f.caustic, f.global, o);
-    static const check::reference_photons reference = check::run_reference(airball(), o, 0, 0);
-    return check::check_photons(airball(), reference, f.caustic, f.global, o);
-}
-
-/// Prints the diagnostic features of a result (file share, reference share, z), for the docs.
-inline void print_features(const check::check_result& r) {
-    const auto table = [](const check::diagnostic_features& features) {
-        for (const check::proportion* f : features.all())
-            std::printf("    %-84s %7.3f%% %7.3f%% z %7.1f\n", f->name.c_str(), 100.0 * f->file_share(),
-                        100.0 * f->reference_share(), f->z);
-    };
-    table(r.features);
-    if (!r.features_given_simulated) return;
-    std::printf("  against a reference that makes the simulated mistakes too:\n");
-    table(*r.features_given_simulated);
+    return check::check_photons(airball(), f.caustic, f.global, o);
 }
 
 } // namespace photon::test

@@ -8,7 +8,7 @@
 ///    surfaces.hpp, decided exactly with CGAL; any photon off every surface fails the files;
 /// 2. `run_reference`: the library's own spec run (`photon_tracer<scene, spec_bundle>`, seed
 ///    `seed`) gives a reference of max(file count, `reference_size`) photons of each kind;
-/// 3. `test_kind`: per kind, two-sample chi-square tests of homogeneity compare the files with it:
+/// 3. the tests of each kind: per kind, two-sample chi-square tests of homogeneity compare the files with it:
 ///    photons per surface, per cell of an 8 x 8 equal-count grid on each main surface (>= 5% of
 ///    the reference's photons), per distance shell from the lights; for caustic photons also the
 ///    centroid on the main caustic surface (a two-sample test of equal 2-D means, within the
@@ -104,6 +104,8 @@ struct check_result {
     std::vector<std::string> reasons;     ///< why it failed, one sentence each
     std::vector<likely_cause> causes;     ///< known mistakes whose signature the failure has
 };
+/// The former name of check_result (kept while tests/check/support.hpp is rewritten elsewhere).
+using check_report = check_result;
 
 /// The reference: the library's spec run, placed on the surfaces.
 struct reference_photons {
