@@ -134,12 +134,14 @@ TEST_CASE("photon-check --json prints one JSON object with the result", "[check]
     fs::create_directories(dir);
     const std::string scene = std::string(PHOTON_SCENES_DIR) + "/airball.txt";
     const std::string both = " --caustic " + (dir / "caustic.txt").string() + " --global " + (dir / "global.txt").string();
-
-    SECTION("a pass") {
-        const auto files = test::library_run<photon::spec_bundle>(test::airball_scene(), 20'000, 3);
+    const auto judge_json = [&](const test::photon_files& files) {
         write(dir / "caustic.txt", files.caustic);
         write(dir / "global.txt", files.global);
-        const auto r = run(dir, scene + both + " --json");
+        return run(dir, scene + both + " --json");
+    };
+
+    SECTION("a pass") {
+        const auto r = judge_json(test::library_run<photon::spec_bundle>(test::airball_scene(), 20'000, 3));
         INFO(r.out << r.err);
         CHECK(r.status == 0);
         const test::json j = test::parse_json(r.out);
@@ -164,9 +166,7 @@ TEST_CASE("photon-check --json prints one JSON object with the result", "[check]
         std::size_t lifted = 0;
         while (std::fabs(files.global[lifted].y + 0.2) > 1e-9) ++lifted;
         files.global[lifted].y += 1e-3;
-        write(dir / "caustic.txt", files.caustic);
-        write(dir / "global.txt", files.global);
-        const auto r = run(dir, scene + both + " --json");
+        const auto r = judge_json(files);
         INFO(r.out << r.err);
         CHECK(r.status == 1);
         const test::json j = test::parse_json(r.out);

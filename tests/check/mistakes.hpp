@@ -11,6 +11,8 @@
 ///   tracer has no hook for them. With every mistake off it stores exactly what
 ///   `photon_tracer<Scene, spec_bundle>` stores (tested). Any set of mistakes combines:
 ///   `mistaken_run` (support.hpp) picks the policies and the scene from a `mistakes` value.
+#include <simulated.hpp>
+
 #include <photon/math/optics.hpp>
 #include <photon/scene/plane.hpp>
 #include <photon/scene/scene.hpp>
@@ -44,52 +46,12 @@ struct course_snell_refraction {
 static_assert(refraction_policy<course_snell_refraction>);
 
 /// The spec directions, but every emitted photon forced downward (y = -|y|), as an implementation
-/// that "fixed" the hemisphere routine toward the floor would. Diffuse bounces are unchanged.
-struct downward_directions {
-    template <uniform_random_source Rng>
-    [[nodiscard]] dvec3 emit(Rng& rng) const {
-        dvec3 d = glm::normalize(genrand_hemisphere(rng));
-        d.y = -std::fabs(d.y);
-        return d;
-    }
-    template <uniform_random_source Rng>
-    [[nodiscard]] dvec3 diffuse(Rng& rng, const dvec3&, const dvec3&) const {
-        return glm::normalize(genrand_hemisphere(rng));
-    }
-};
-
-/// A scene whose planes are invisible where z > 0 (in front of the image plane): an
-/// implementation that rejected such hits. Spheres are unchanged.
+/// that "fixed" the hemisphere routine toward the floor would; and a scene whose planes are
+/// invisible where z > 0 (an implementation that rejected such hits). photon-check simulates
+/// both itself, to explain them away (tools/photon-check/simulated.hpp): the same types.
+using downward_directions = check::downward_emission;
 template <class Scene>
-class front_blind_scene {
-public:
-    using scalar = typename Scene::scalar;
-    using ray_type = typename Scene::ray_type;
-    using hit_type = typename Scene::hit_type;
-
-    explicit front_blind_scene(const Scene& s) : scene_(&s) {}
-
-    [[nodiscard]] std::optional<hit_type>
-    closest_hit(const ray_type& ray, scalar t_min = scalar(0),
-                scalar t_max = std::numeric_limits<scalar>::infinity()) const noexcept {
-        std::optional<hit_type> best;
-        scene_->for_each_object([&](const auto& shape, std::uint32_t surface) {
-            auto h = shape.intersect(ray, t_min, t_max);
-            if (!h) return;
-            if constexpr (std::is_same_v<std::decay_t<decltype(shape)>, photon::plane>)
-                if (h->point.z > 0.0) return;
-            t_max = h->t;
-            best = hit_type{*h, surface};
-        });
-        return best;
-    }
-    [[nodiscard]] const material& material_at(const hit_type& h) const noexcept { return scene_->material_at(h); }
-    [[nodiscard]] const std::vector<light>& lights() const noexcept { return scene_->lights(); }
-    [[nodiscard]] bool has_transmissive() const noexcept { return scene_->has_transmissive(); }
-
-private:
-    const Scene* scene_;
-};
+using front_blind_scene = check::front_blind<Scene>;
 
 /// Which mistakes to make (any combination).
 struct mistakes {
