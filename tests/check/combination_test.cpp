@@ -3,9 +3,9 @@
 // ignored + downward emission). The report must fail the files and name every mistake present and
 // no absent one, except where a present mistake is masked by another (`unnamed` below, with the
 // reason; docs/conformance.md). Family level 0.001 (the tool's default), reference seed 1, file
-// seed 11, 50,000 photons of each kind: the weakest signature, the distance cap's, then has
-// |z| >= 8.4 where the naming threshold is 4 (at 30,000 it is 6.7; see docs/conformance.md for
-// the derivation of the size).
+// seed 11, 50,000 photons of each kind: the distance cap's signature then has |z| >= 8.4 where
+// the naming threshold is 4, except beside negated reflect (z -5.7, ratio 0.81 where the
+// signature needs 0.85: the thinnest margin; see docs/conformance.md for the sizes).
 #include "judge.hpp"
 
 #include <catch2/catch.hpp>
@@ -47,11 +47,6 @@ const unnamed masked[] = {
      "(the infinite walls high up); emitted downward, photons meet the floor first, so the cap cuts 9% of "
      "the far photons instead of 31% (ratio 0.91 against a reference emitting downward, z -2.8, where "
      "the signature needs 0.85 and |z| > 4)"},
-    {check::mistake::distance_cap, check::mistake::negated_reflect,
-     "not separable by photon-check yet: negated reflect thins the far field itself (2.50% -> 2.16%) and "
-     "photon-check cannot simulate it in a reference run (it needs a hook in the tracer's path walk), so "
-     "the cap's signature (then 1.63%) cannot be told from it; named with a reference that reflects "
-     "negated, it would be (ratio 0.75)"},
 };
 
 constexpr std::uint64_t file_seed = 11;

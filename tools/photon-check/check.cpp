@@ -263,29 +263,44 @@ std::vector<dvec3> positions(const auto& photons) {
 } // namespace
 
 bool can_simulate(mistake m) noexcept {
-    return m == mistake::downward_emission || m == mistake::front_plane_hits_ignored;
+    return m == mistake::downward_emission || m == mistake::front_plane_hits_ignored || m == mistake::negated_reflect;
 }
 
 namespace {
 
+/// The reference over Scene with Bundle, caustic pass first as the spec; `negated`: with
+/// negated_reflect_events around both spec rules.
 template <class Bundle, class Scene>
 reference_photons trace_reference(const Scene& scene, const std::vector<surface>& surfaces, const check_options& options,
-                                  std::size_t caustic_count, std::size_t global_count) {
+                                  std::size_t caustic_count, std::size_t global_count, bool negated) {
     photon_tracer<Scene, Bundle> tracer(scene, {.seed = options.seed, .max_bounce = options.max_bounce});
+    const std::size_t nc = std::max(caustic_count, options.reference_size);
+    const std::size_t ng = std::max(global_count, options.reference_size);
     reference_photons out;
-    out.caustic = place_photons(surfaces, positions(tracer.shoot_caustic(std::max(caustic_count, options.reference_size)).photons));
-    out.global = place_photons(surfaces, positions(tracer.shoot_global(std::max(global_count, options.reference_size)).photons));
+    if (negated) {
+        using caustic_rule = decltype(tracer.caustic_policy());
+        using global_rule = decltype(tracer.global_policy());
+        out.caustic = place_photons(
+            surfaces, positions(tracer.shoot_with(photon_kind::caustic, nc,
+                                                  negated_reflect_events<caustic_rule>{tracer.caustic_policy()}).photons));
+        out.global = place_photons(
+            surfaces, positions(tracer.shoot_with(photon_kind::global, ng,
+                                                  negated_reflect_events<global_rule>{tracer.global_policy()}).photons));
+        return out;
+    }
+    out.caustic = place_photons(surfaces, positions(tracer.shoot_caustic(nc).photons));
+    out.global = place_photons(surfaces, positions(tracer.shoot_global(ng).photons));
     return out;
 }
 
 template <class Scene>
 reference_photons trace_reference_over(const Scene& scene, const std::vector<surface>& surfaces,
                                        const check_options& options, std::size_t caustic_count,
-                                       std::size_t global_count, bool downward) {
+                                       std::size_t global_count, bool downward, bool negated) {
     if (downward)
         return trace_reference<spec_bundle::with_directions<downward_emission>>(scene, surfaces, options, caustic_count,
-                                                                                global_count);
-    return trace_reference<spec_bundle>(scene, surfaces, options, caustic_count, global_count);
+                                                                                global_count, negated);
+    return trace_reference<spec_bundle>(scene, surfaces, options, caustic_count, global_count, negated);
 }
 
 } // namespace
@@ -298,11 +313,11 @@ reference_photons run_reference(const scene_description& description, const chec
     if (scene.lights().empty())
         throw parse_error({description.file, 0, 0}, "the scene has no light: no photon can exist");
     const auto makes = [&](mistake m) { return std::find(simulate.begin(), simulate.end(), m) != simulate.end(); };
-    const bool downward = makes(mistake::downward_emission);
+    const bool downward = makes(mistake::downward_emission), negated = makes(mistake::negated_reflect);
     if (makes(mistake::front_plane_hits_ignored))
         return trace_reference_over(front_blind<traced_scene>(scene), surfaces, options, caustic_count, global_count,
-                                    downward);
-    return trace_reference_over(scene, surfaces, options, caustic_count, global_count, downward);
+                                    downward, negated);
+    return trace_reference_over(scene, surfaces, options, caustic_count, global_count, downward, negated);
 }
 
 check_result check_photons(const scene_description& description, const std::vector<dvec3>& caustic,
@@ -359,21 +374,32 @@ check_result check_photons(const scene_description& description, const reference
     r.pass = r.reasons.empty();
     if (r.pass) return r;
     r.causes = diagnose(r.features);
-    // Explain away: what the named mistakes photon-check can simulate do is taken out by a
-    // reference that makes them too, and the other signatures are looked for against it.
-    std::vector<likely_cause> explained;
-    for (const likely_cause& c : r.causes)
-        if (can_simulate(c.what)) {
-            explained.push_back(c);
-            r.simulated.push_back(c.what);
-        }
-    if (r.simulated.empty()) return r;
-    const reference_photons given =
-        run_reference(description, options, caustic_points.size(), global_points.size(), r.simulated);
-    r.features_given_simulated =
-        measure_features({description, surfaces, scene, caustic, global, given.caustic, given.global, disc});
-    r.causes = explained;
-    for (likely_cause& c : diagnose(*r.features_given_simulated, r.simulated)) r.causes.push_back(std::move(c));
+    // Explain away, in two tiers. The signatures of downward emission and of z > 0 hits ignored
+    // hold whatever else is wrong (their populations are chosen so), so once named they are made
+    // by the reference too and the others are looked for against it; negated reflect's (behind a
+    // mirror) depends on how many photons reach the mirror, which those two change, so it is made
+    // by the reference only once it is named against a reference that makes them.
+    const auto round = [&](const std::vector<mistake>& given) {
+        const reference_photons made =
+            run_reference(description, options, caustic_points.size(), global_points.size(), given);
+        r.features_given_simulated =
+            measure_features({description, surfaces, scene, caustic, global, made.caustic, made.global, disc});
+        return diagnose(*r.features_given_simulated, given);
+    };
+    std::vector<likely_cause> kept, found = r.causes;
+    for (const auto& tier : {std::vector<mistake>{mistake::downward_emission, mistake::front_plane_hits_ignored},
+                             std::vector<mistake>{mistake::negated_reflect}}) {
+        bool grew = false;
+        for (const likely_cause& c : found)
+            if (std::find(tier.begin(), tier.end(), c.what) != tier.end()) {
+                kept.push_back(c);
+                r.simulated.push_back(c.what);
+                grew = true;
+            }
+        if (grew) found = round(r.simulated);
+    }
+    r.causes = kept;
+    r.causes.insert(r.causes.end(), found.begin(), found.end());
     std::sort(r.causes.begin(), r.causes.end(),
               [](const likely_cause& a, const likely_cause& b) { return a.what < b.what; });
     return r;

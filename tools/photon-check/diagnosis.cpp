@@ -191,9 +191,12 @@ std::vector<likely_cause> diagnose(const diagnostic_features& f, const std::vect
     const auto higher = [&](const proportion& p, double ratio, double plus) {
         return usable(p) && p.z > signature_z && p.file_share() > ratio * p.reference_share() + plus;
     };
-    const auto shares = [](const proportion& p) {
-        return format("%s: %.2f%% in the files, %.2f%% in the spec run (z = %.1f)", p.name.c_str(),
-                      100.0 * p.file_share(), 100.0 * p.reference_share(), p.z);
+    std::string against = "the spec run";
+    for (std::size_t i = 0; i < given.size(); ++i)
+        against += std::string(i == 0 ? " that also makes " : " and ") + identifier(given[i]);
+    const auto shares = [&](const proportion& p) {
+        return format("%s: %.2f%% in the files, %.2f%% in %s (z = %.1f)", p.name.c_str(), 100.0 * p.file_share(),
+                      100.0 * p.reference_share(), against.c_str(), p.z);
     };
     std::vector<likely_cause> causes;
     const auto name = [&](mistake m, std::string evidence) {

@@ -2,15 +2,18 @@
 /// \file
 /// The known mistakes photon-check can simulate with the library's own tracer, to explain a
 /// failure away: once a mistake is named against the spec run, the other signatures are measured
-/// again against a reference that makes that mistake too (check.cpp). Two of the six are a policy
-/// or a scene wrapper over the spec tracer (the other four would need hooks inside its path walk):
+/// again against a reference that makes that mistake too (check.cpp). Three of the six, each a
+/// policy or a scene wrapper over the spec tracer's one path walk:
 /// - photons emitted downward only: the spec directions with every emitted y made -|y|;
-/// - plane hits in front of the image plane (z > 0) ignored: planes invisible where z > 0.
+/// - plane hits in front of the image plane (z > 0) ignored: planes invisible where z > 0;
+/// - a reflect() that returns the negated mirror direction: an event policy around the spec rule.
 /// Directions point the way the photon travels; the scene's conventions are the wrapped scene's.
 #include <photon/random/directions.hpp>
 #include <photon/random/uniform_random_source.hpp>
 #include <photon/scene/plane.hpp>
 #include <photon/scene/scene.hpp>
+#include <photon/trace/event_policy.hpp>
+#include <photon/trace/path_event.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -65,6 +68,20 @@ public:
 
 private:
     const Scene* scene_;
+};
+
+/// The event policy `Inner` (a spec rule), with every mirror bounce (and total internal reflection)
+/// leaving in the negated direction -(u - 2 (u.n) n), as a reflect() with the wrong sign does.
+template <class Inner>
+struct negated_reflect_events {
+    Inner inner;
+
+    template <class Hit, class Rng, class Sink>
+    [[nodiscard]] event_step at_event(const path_event<Hit>& e, Rng& rng, Sink& out) const {
+        event_step step = inner.at_event(e, rng, out);
+        if (!step.stops && step.kind == scatter_kind::specular_reflection) step.direction = -step.direction;
+        return step;
+    }
 };
 
 } // namespace photon::check
