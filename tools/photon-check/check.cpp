@@ -260,14 +260,6 @@ std::vector<dvec3> positions(const auto& photons) {
     return v;
 }
 
-} // namespace
-
-bool can_simulate(mistake m) noexcept {
-    return m == mistake::downward_emission || m == mistake::front_plane_hits_ignored || m == mistake::negated_reflect;
-}
-
-namespace {
-
 /// The reference over Scene with Bundle, caustic pass first as the spec; `negated`: with
 /// negated_reflect_events around both spec rules.
 template <class Bundle, class Scene>

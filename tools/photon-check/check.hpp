@@ -16,9 +16,9 @@
 ///    1 - (1 - alpha)^(1/m));
 /// 4. `measure_features` and `diagnose` (diagnosis.hpp): a failure whose signature matches a
 ///    known mistake (spec-notes, "Not reproduced") names it. When a mistake photon-check can
-///    simulate is named (simulated.hpp: downward emission, z > 0 plane hits ignored), the others
-///    are looked for again against a reference that makes it too, so that one mistake's effect
-///    is not read as another's.
+///    simulate is named (simulated.hpp: downward emission and z > 0 plane hits ignored, then
+///    negated reflect), the others are looked for again against a reference that makes it too,
+///    so that one mistake's effect is not read as another's.
 #include "diagnosis.hpp"
 #include "surfaces.hpp"
 
@@ -114,13 +114,11 @@ struct reference_photons {
 
 /// Step 2: at least `caustic_count` caustic and `global_count` global reference photons (the
 /// options' reference_size at least), seed and bounce limit from the options; `simulate`: the
-/// mistakes of simulated.hpp to make (others are ignored).
+/// mistakes of simulated.hpp to make (downward emission, z > 0 hits ignored, negated reflect;
+/// others are ignored).
 [[nodiscard]] reference_photons run_reference(const scene_description& scene, const check_options& options,
                                               std::size_t caustic_count, std::size_t global_count,
                                               const std::vector<mistake>& simulate = {});
-
-/// Whether photon-check can simulate the mistake in a reference run.
-[[nodiscard]] bool can_simulate(mistake m) noexcept;
 
 /// Judges the photons against a reference run before (with at least the files' counts). Throws
 /// `parse_error` for a scene it cannot judge (a mesh object, no light).
