@@ -36,7 +36,9 @@
 #include <photon/scene/sphere.hpp>
 #include <photon/scene/sphere_grammar.hpp>
 #include <photon/scene/traceable_scene.hpp>
+#include <photon/stats/chi_square.hpp>
 #include <photon/stats/distributions.hpp>
+#include <photon/stats/two_sample.hpp>
 #include <photon/store/photon_storage.hpp>
 #include <photon/store/storage.hpp>
 #include <photon/trace/bsdf.hpp>
