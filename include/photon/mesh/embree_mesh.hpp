@@ -189,9 +189,10 @@ static_assert(shape<embree_mesh>, "photon::embree_mesh must model photon::shape"
 /// Embree meshes come from `mesh` blocks, read and placed as `triangle_mesh`'s are.
 template <>
 struct shape_loader<embree_mesh> {
-    static constexpr std::string_view kind = "mesh";
-    static embree_mesh load(const object_description& d) {
-        return embree_mesh(shape_loader<triangle_mesh<double>>::load(d));
+    using description = shape_loader<triangle_mesh<double>>::description;
+    static constexpr std::string_view kind = shape_loader<triangle_mesh<double>>::kind;
+    static embree_mesh load(const description& g, const object_header& d) {
+        return embree_mesh(shape_loader<triangle_mesh<double>>::load(g, d));
     }
 };
 

@@ -13,8 +13,8 @@
 #include <photon/mesh/triangle_mesh.hpp>
 #include <photon/scene/build.hpp>
 
+#include <concepts>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 namespace photon {
@@ -72,8 +72,8 @@ template <class Scene>
 [[nodiscard]] std::vector<std::string> mesh_warnings(const Scene& scene) {
     std::vector<std::string> out;
     scene.for_each_object([&](const auto& shape, std::uint32_t) {
-        using S = std::remove_cvref_t<decltype(shape)>;
-        if constexpr (std::is_same_v<S, triangle_mesh<typename S::scalar>>)
+        // Every shape that keeps warnings: triangle_mesh, and the backends that wrap it (embree_mesh).
+        if constexpr (requires { { shape.warnings() } -> std::convertible_to<const std::vector<std::string>&>; })
             out.insert(out.end(), shape.warnings().begin(), shape.warnings().end());
     });
     return out;
