@@ -307,7 +307,7 @@ void trees(const settings& how) {
             // Brute force on a few queries: every distance, nth_element.
             const std::size_t qb = how.quick ? 5 : 20;
             std::vector<double> all(points.size());
-            const auto brute = bench::time_it(1, [&] {
+            const auto brute = bench::time_interleaved(1, {[&] {
                 for (std::size_t i = 0; i < qb; ++i) {
                     for (std::size_t j = 0; j < points.size(); ++j) {
                         const dvec3 d = points[j] - queries[i];
@@ -316,7 +316,7 @@ void trees(const settings& how) {
                     std::nth_element(all.begin(), all.begin() + std::ptrdiff_t(k - 1), all.end());
                     disagree_brute += all[k - 1] != kth_photon[i];
                 }
-            });
+            }})[0];
             const auto per_query = [&](const bench::timing& t, std::size_t count) {
                 return fmt("%.2f", 1e6 * t.best() / double(count)) + fmt(" (%.2f)", 1e6 * t.cpu / double(count));
             };
