@@ -1,10 +1,13 @@
 // photon-shoot: the assignment's main job. Reads a scene, shoots caustic and global photons,
-// writes DIR/{caustic,global,photons}.txt (one photon a line, `x y z`) and the three pictures
+// writes DIR/{caustic,global,photons}.txt (one photon a line, `x y z`; with --format ply or both,
+// .ply: binary PLY with power, direction and surface) and the three pictures
 // DIR/{caustic,global,photons}.png seen from the scene's camera, and prints what happened.
 // Exit status: 0 done, 2 bad scene or argument (nothing written), 1 any other failure.
 // --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
 // on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
 #include <photon/core/progress.hpp>
+#include <photon/io/output_plan.hpp>
+#include <photon/io/photon_files.hpp>
 #include <photon/photon.hpp>
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
@@ -34,6 +37,7 @@ struct settings {
     bool lenient = false;
     unsigned threads = photon::hardware_threads();
     std::string streams = "auto";
+    std::string format = "txt";
     bool progress = true;
 };
 
@@ -43,15 +47,14 @@ using scene_type = photon::scene<photon::sphere, photon::plane, photon::mesh>;
 using scene_type = photon::scene<photon::sphere, photon::plane>;
 #endif
 
-std::string png_bytes(const photon::raster& image) {
-    std::string bytes;
+// Encodes `image` as PNG into `out`. stb_image_write keeps no state between calls: one picture a
+// thread at a time is safe.
+void png_bytes(const photon::raster& image, photon::output_piece& out) {
     const auto append = [](void* context, void* data, int size) {
-        static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
+        static_cast<photon::output_piece*>(context)->append({static_cast<const char*>(data), std::size_t(size)});
     };
-    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(),
-                                image.width * 3))
+    if (!stbi_write_png_to_func(append, &out, image.width, image.height, 3, image.rgb.data(), image.width * 3))
         throw std::runtime_error("cannot encode a PNG picture");
-    return bytes;
 }
 
 void print_stats(const photon::pass_stats& s, double seconds) {
@@ -113,40 +116,51 @@ int run(const scene_type& scene, const settings& how) {
     bar.finish();
     print_stats(global.stats, global_seconds);
 
-    // Photon files.
+    // Photon files and pictures, made in parallel (output_plan: each job into its own buffer,
+    // the bytes independent of the threads) and put in place all or nothing. The pictures are the
+    // longest jobs: added first, so the photon files' chunks fill in around them.
     start = clock::now();
     const std::filesystem::path dir(how.out);
     std::filesystem::create_directories(dir);
-    photon::output_files files;
-    photon::positions_text text; // formatted once, on the run's threads; photons.txt is both
-    text.append(caustic.photons, tracer.thread_count());
-    const std::size_t caustic_bytes = text.size();
-    files.write(dir / "caustic.txt", text.view().substr(0, caustic_bytes));
-    text.append(global.photons, tracer.thread_count());
-    files.write(dir / "global.txt", text.view(caustic_bytes));
-    files.write(dir / "photons.txt", text.view());
-
-    // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
-    // both kinds, caustic photons in gold so the focus stands out.
+    const unsigned output_threads = how.threads == 0 ? photon::hardware_threads() : how.threads;
     if (!scene.view()) std::printf("note: the scene has no camera; the pictures use the default one\n");
     const photon::camera view = scene.view().value_or(photon::camera{});
     std::vector<photon::dvec3> colours;
     for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
+    // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
+    // both kinds, caustic photons in gold so the focus stands out.
     const auto by_surface = [&](const photon::photon_t& p) {
         return p.surface() < colours.size() ? colours[p.surface()] : photon::dvec3(1.0);
     };
     const auto gold = [](const photon::photon_t&) { return photon::dvec3(1.0, 0.8, 0.25); };
-    photon::photon_picture caustic_picture(view), global_picture(view), both_picture(view);
-    caustic_picture.add_all(caustic.photons, by_surface);
-    global_picture.add_all(global.photons, by_surface);
-    both_picture.add_all(global.photons, by_surface);
-    both_picture.add_all(caustic.photons, gold);
-    files.write(dir / "caustic.png", png_bytes(caustic_picture.render()));
-    files.write(dir / "global.png", png_bytes(global_picture.render()));
-    files.write(dir / "photons.png", png_bytes(both_picture.render()));
+    photon::output_plan plan;
+    const auto picture = [&](const std::string& name, bool with_global, bool with_caustic) {
+        const auto id = plan.add_piece([&, with_global, with_caustic](photon::output_piece& piece) {
+            photon::photon_picture image(view);
+            if (with_global) image.add_all(global.photons, by_surface);
+            if (with_caustic && with_global) image.add_all(caustic.photons, gold);
+            else if (with_caustic) image.add_all(caustic.photons, by_surface);
+            png_bytes(image.render(), piece);
+        });
+        plan.add_file(dir / (name + ".png"), {id});
+    };
+    picture("photons", true, true);
+    picture("caustic", false, true);
+    picture("global", true, false);
+    photon::add_photon_files(plan, dir, caustic.photons, global.photons,
+                             {.text = how.format != "ply",
+                              .ply = how.format != "txt",
+                              .comments = {"photon-shoot " + how.scene + ", seed " + std::to_string(how.seed) +
+                                           ", policy " + how.policy + ", " +
+                                           (tracer.streams() == photon::stream_mode::keyed ? "keyed" : "sequential") +
+                                           " streams, max bounce " + std::to_string(how.max_bounce)}});
+    photon::output_files files;
+    plan.run(files, output_threads);
     files.commit();
     const double write_seconds = std::chrono::duration<double>(clock::now() - start).count();
-    std::printf("wrote %s/{caustic,global,photons}.txt and .png in %.2f s\n", how.out.c_str(), write_seconds);
+    const char* written = how.format == "txt" ? ".txt" : how.format == "ply" ? ".ply" : ".txt, .ply";
+    std::printf("wrote %s/{caustic,global,photons}%s and .png in %.2f s on %u thread%s\n", how.out.c_str(), written,
+                write_seconds, output_threads, output_threads == 1 ? "" : "s");
     return 0;
 }
 
@@ -180,6 +194,11 @@ int main(int argc, char** argv) {
                    "random streams: auto (spec on 1 thread: one srand sequence; otherwise keyed), "
                    "sequential (one sequence, 1 thread) or keyed (per photon, any threads)")
         ->check(CLI::IsMember({"auto", "sequential", "keyed"}))
+        ->capture_default_str();
+    app.add_option("--format", how.format,
+                   "photon files: txt (the spec's 'x y z' lines), ply (binary PLY: position, power, "
+                   "direction, surface) or both")
+        ->check(CLI::IsMember({"txt", "ply", "both"}))
         ->capture_default_str();
     app.add_flag("--no-progress", [&how](std::int64_t) { how.progress = false; },
                  "no progress bar (it is shown on a terminal only, after a second)");

@@ -6,12 +6,18 @@
 /// anything fails, or `commit()` is never reached (an exception, an early return), the destructor
 /// removes every temporary, so a failed run leaves no half-written output file behind. A target
 /// that is a folder or anything but a regular file is refused before anything moves.
+/// `write_all` writes several temporaries at once on several threads (each file on one thread,
+/// its pieces end to end): the bytes of every file are those of writing its pieces in order.
+#include <photon/core/parallel.hpp>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -25,16 +31,40 @@ public:
     output_files& operator=(const output_files&) = delete;
     ~output_files() { discard(); }
 
+    /// One file to write: its target and its bytes, as pieces written end to end.
+    struct contents {
+        std::filesystem::path target;            ///< where the file goes on commit
+        std::vector<std::string_view> pieces;    ///< its bytes, in order
+    };
+
     /// Writes `bytes` to a temporary file for `target`. Throws `std::runtime_error` on failure.
     void write(const std::filesystem::path& target, std::string_view bytes) {
-        std::filesystem::path temporary = target;
-        temporary += ".partial";
-        pending_.emplace_back(target, temporary);
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out) throw std::runtime_error("cannot write " + temporary.string());
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.close();
-        if (!out) throw std::runtime_error("cannot write " + temporary.string());
+        write(target, std::span<const std::string_view>(&bytes, 1));
+    }
+
+    /// Writes `pieces` end to end to a temporary file for `target`.
+    void write(const std::filesystem::path& target, std::span<const std::string_view> pieces) {
+        write_temporary(add_pending(target), pieces);
+    }
+
+    /// Writes every file of `files` to its temporary, on up to `threads` threads (0: all), the
+    /// largest first. Every temporary is registered before any is written, so a failure on any
+    /// thread leaves none behind. Throws the first failure after every thread has stopped.
+    void write_all(std::span<const contents> files, unsigned threads) {
+        std::vector<std::filesystem::path> temporaries;
+        for (const auto& f : files) temporaries.push_back(add_pending(f.target));
+        std::vector<std::size_t> order(files.size());
+        std::vector<std::size_t> bytes(files.size(), 0);
+        for (std::size_t i = 0; i < files.size(); ++i) {
+            order[i] = i;
+            for (const auto& p : files[i].pieces) bytes[i] += p.size();
+        }
+        // Largest first: on two threads the big file runs beside all the small ones.
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
+        parallel_for(files.size(), threads, 1, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k)
+                write_temporary(temporaries[order[k]], files[order[k]].pieces);
+        });
     }
 
     /// Moves every temporary into place, all or nothing: a file that was already there is first
@@ -89,6 +119,21 @@ public:
     }
 
 private:
+    std::filesystem::path add_pending(const std::filesystem::path& target) {
+        std::filesystem::path temporary = target;
+        temporary += ".partial";
+        pending_.emplace_back(target, temporary);
+        return temporary;
+    }
+
+    static void write_temporary(const std::filesystem::path& temporary, std::span<const std::string_view> pieces) {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out) throw std::runtime_error("cannot write " + temporary.string());
+        for (const auto& piece : pieces) out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+        out.close();
+        if (!out) throw std::runtime_error("cannot write " + temporary.string());
+    }
+
     std::vector<std::pair<std::filesystem::path, std::filesystem::path>> pending_;
 };
 

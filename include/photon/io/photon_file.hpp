@@ -25,11 +25,31 @@
 
 namespace photon {
 
+/// Longest `x y z\n` line: three shortest round-trip doubles (at most 24 characters each) and 3 separators.
+inline constexpr std::size_t max_position_line = 3 * 24 + 3;
+
+/// Formats the `x y z\n` lines of photons [begin, end) (objects with `position()`) at `out`, which
+/// has room for `(end - begin) * max_position_line` bytes; returns the end of what it wrote.
+template <class Photons>
+char* format_position_lines(const Photons& photons, std::size_t begin, std::size_t end, char* out) {
+    for (std::size_t i = begin; i < end; ++i) {
+        const auto& x = photons[i].position();
+        // Each to_chars has room: a line never exceeds max_position_line.
+        out = std::to_chars(out, out + 24, x.x).ptr;
+        *out++ = ' ';
+        out = std::to_chars(out, out + 24, x.y).ptr;
+        *out++ = ' ';
+        out = std::to_chars(out, out + 24, x.z).ptr;
+        *out++ = '\n';
+    }
+    return out;
+}
+
 /// The text of photon files: `x y z\n` lines appended into one buffer, ready to write.
 class positions_text {
 public:
-    /// Longest line: three shortest round-trip doubles (at most 24 characters each) and 3 separators.
-    static constexpr std::size_t max_line = 3 * 24 + 3;
+    /// Longest line (`max_position_line`).
+    static constexpr std::size_t max_line = max_position_line;
 
     /// Appends a line for every photon of `photons` (anything with `size()` and `operator[]`
     /// giving objects with `position()`), formatted on `threads` threads (0: all).
@@ -67,17 +87,7 @@ public:
 private:
     template <class Photons>
     static char* format(const Photons& photons, std::size_t begin, std::size_t end, char* out) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const auto& x = photons[i].position();
-            // Each to_chars has room: a line never exceeds max_line.
-            out = std::to_chars(out, out + 24, x.x).ptr;
-            *out++ = ' ';
-            out = std::to_chars(out, out + 24, x.y).ptr;
-            *out++ = ' ';
-            out = std::to_chars(out, out + 24, x.z).ptr;
-            *out++ = '\n';
-        }
-        return out;
+        return format_position_lines(photons, begin, end, out);
     }
 
     void reserve(std::size_t capacity) {

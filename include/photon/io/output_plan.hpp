@@ -1,0 +1,113 @@
+#pragma once
+/// \file
+/// `output_plan`: a program's output files made in parallel, all or nothing. A file is a list of
+/// pieces written end to end; each piece is made by one job (format photons 16384 to 49152 at a
+/// time, draw and encode a picture, ...), and a piece may belong to several files (photons.txt is
+/// caustic.txt's pieces then global.txt's). `run` makes every piece on the threads asked, in the
+/// order the jobs were added (so add the longest first: the short ones fill in around them), then
+/// writes every file to its temporary through `output_files::write_all`, the largest first; the
+/// caller commits. Which thread makes which piece is left to chance, but every piece is made by
+/// one job into its own buffer and each file is its pieces in order, so the bytes do not depend
+/// on the number of threads.
+#include <photon/core/parallel.hpp>
+#include <photon/io/output_files.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace photon {
+
+/// Bytes a job makes: grown without being zeroed first, so formatting into it costs no extra pass.
+class output_piece {
+public:
+    /// Room for `extra` more bytes at `end()`; a pointer to them. Call `grow` after writing them.
+    [[nodiscard]] char* reserve(std::size_t extra) {
+        if (size_ + extra > capacity_) {
+            const std::size_t capacity = std::max(size_ + extra, 2 * capacity_);
+            auto bigger = std::make_unique_for_overwrite<char[]>(capacity);
+            if (size_ > 0) std::memcpy(bigger.get(), bytes_.get(), size_);
+            bytes_ = std::move(bigger);
+            capacity_ = capacity;
+        }
+        return bytes_.get() + size_;
+    }
+    /// Counts `n` bytes written at the pointer `reserve` gave as part of the piece.
+    void grow(std::size_t n) noexcept { size_ += std::min(n, capacity_ - size_); }
+    /// Appends `bytes`.
+    void append(std::string_view bytes) {
+        std::memcpy(reserve(bytes.size()), bytes.data(), bytes.size());
+        size_ += bytes.size();
+    }
+    /// The bytes so far.
+    [[nodiscard]] std::string_view view() const noexcept { return {bytes_.get(), size_}; }
+
+private:
+    std::unique_ptr<char[]> bytes_;
+    std::size_t size_ = 0;
+    std::size_t capacity_ = 0;
+};
+
+/// Output files made of pieces that jobs make, in parallel.
+class output_plan {
+public:
+    /// A piece, by the order it was added.
+    using piece_id = std::size_t;
+    /// A job: writes one piece's bytes into the piece it is given.
+    using job = std::function<void(output_piece&)>;
+
+    /// Adds a job; jobs start in the order they are added. Whatever it reads must outlive `run`.
+    piece_id add_piece(job make) {
+        jobs_.push_back(std::move(make));
+        return jobs_.size() - 1;
+    }
+
+    /// Adds a file: `pieces` end to end.
+    void add_file(std::filesystem::path target, std::vector<piece_id> pieces) {
+        for (const piece_id p : pieces)
+            if (p >= jobs_.size()) throw std::invalid_argument("output_plan: no such piece");
+        files_.push_back({std::move(target), std::move(pieces)});
+    }
+
+    /// The files added so far, in order.
+    [[nodiscard]] std::vector<std::filesystem::path> targets() const {
+        std::vector<std::filesystem::path> out;
+        for (const auto& f : files_) out.push_back(f.target);
+        return out;
+    }
+
+    /// Makes every piece and writes every file's temporary into `files`, on `threads` threads
+    /// (0: all); `files.commit()` then puts them in place. The first failure of any job or write
+    /// is rethrown after every thread has stopped (the temporaries go with `files`).
+    void run(output_files& files, unsigned threads) {
+        std::deque<output_piece> pieces(jobs_.size()); // one buffer a job: no two threads share one
+        parallel_for(jobs_.size(), threads, 1, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) jobs_[k](pieces[k]);
+        });
+        std::vector<output_files::contents> contents;
+        for (const auto& f : files_) {
+            output_files::contents c{f.target, {}};
+            for (const piece_id p : f.pieces) c.pieces.push_back(pieces[p].view());
+            contents.push_back(std::move(c));
+        }
+        files.write_all(contents, threads);
+    }
+
+private:
+    struct file {
+        std::filesystem::path target;
+        std::vector<piece_id> pieces;
+    };
+    std::vector<job> jobs_;
+    std::vector<file> files_;
+};
+
+} // namespace photon
