@@ -12,8 +12,12 @@
 //   3. the whole spec run (N caustic + N global, photon files written) against the bare ray
 //      casting of the same rays, one thread (target: at most 1.3x);
 //   4. photon files written and read against raw to_chars + fwrite / fread + from_chars of the
-//      same bytes (target for writing: at most 1.2x).
+//      same bytes (target for writing: at most 1.2x);
+//   5. the three photon files of 4N photons as text and as binary PLY (target: PLY >= 3x faster).
 #include "bench_support.hpp"
+
+#include <photon/io/output_plan.hpp>
+#include <photon/io/photon_files.hpp>
 
 #include <charconv>
 #include <cstdio>
@@ -81,21 +85,57 @@ std::function<void()> shoot_job(const bench::scene_t& scene, const settings& how
     };
 }
 
+/// The three photon files as photon-shoot writes them (io/photon_files.hpp), all or nothing.
+template <class Photons>
+void write_photon_files(const std::filesystem::path& dir, const Photons& caustic, const Photons& global,
+                        const photon::photon_file_options& options, unsigned threads) {
+    photon::output_plan plan;
+    photon::add_photon_files(plan, dir, caustic, global, options);
+    photon::output_files files;
+    plan.run(files, threads);
+    files.commit();
+}
+
 /// The whole spec run as photon-shoot does it, minus the pictures: shoot, then the three photon
 /// files written all or nothing.
 template <class Bundle>
 void spec_run(const bench::scene_t& scene, const settings& how, unsigned threads, const std::filesystem::path& dir) {
     photon::photon_tracer<bench::scene_t, Bundle> tracer(scene, {.seed = 1, .threads = threads});
     const auto r = tracer.shoot({how.photons, how.photons});
-    photon::output_files files;
-    photon::positions_text text;
-    text.append(r.caustic.photons, threads);
-    const std::size_t caustic_bytes = text.size();
-    files.write(dir / "caustic.txt", text.view().substr(0, caustic_bytes));
-    text.append(r.global.photons, threads);
-    files.write(dir / "global.txt", text.view(caustic_bytes));
-    files.write(dir / "photons.txt", text.view());
-    files.commit();
+    write_photon_files(dir, r.caustic.photons, r.global.photons, {}, threads);
+}
+
+/// Table 5: the three photon files of 2N + 2N physical photons (4N photons formatted once, 8N
+/// records written) as text and as binary PLY, 1 thread and all, in turns.
+void ply_table(const bench::scene_t& scene, const settings& how, const std::filesystem::path& dir, unsigned all) {
+    photon::photon_tracer<bench::scene_t, photon::physical_bundle> tracer(scene, {.seed = 1, .threads = all});
+    const auto r = tracer.shoot({2 * how.photons, 2 * how.photons});
+    const std::size_t n = r.caustic.photons.size() + r.global.photons.size();
+    std::printf("5. the 3 photon files of %zu photons (%zu caustic + %zu global): text against binary PLY\n", n,
+                r.caustic.photons.size(), r.global.photons.size());
+    const photon::photon_file_options text{.text = true, .ply = false, .comments = {}};
+    const photon::photon_file_options ply{.text = false, .ply = true, .comments = {"photon-bench"}};
+    const auto timings = bench::time_interleaved(
+        how.repeats, {[&] { write_photon_files(dir, r.caustic.photons, r.global.photons, text, 1); },
+                      [&] { write_photon_files(dir, r.caustic.photons, r.global.photons, ply, 1); },
+                      [&] { write_photon_files(dir, r.caustic.photons, r.global.photons, text, all); },
+                      [&] { write_photon_files(dir, r.caustic.photons, r.global.photons, ply, all); }});
+    const auto& [text_1, ply_1, text_n, ply_n] = std::tie(timings[0], timings[1], timings[2], timings[3]);
+    const auto mb = [&](const char* file) { return double(std::filesystem::file_size(dir / file)) / 1e6; };
+    const double text_mb = mb("caustic.txt") + mb("global.txt") + mb("photons.txt");
+    const double ply_mb = mb("caustic.ply") + mb("global.ply") + mb("photons.ply");
+    const auto rate = [&](const bench::timing& t, double megabytes) {
+        return fmt("%.2f M/s", double(n) / t.best() / 1e6) + fmt(", %.0f MB/s", megabytes / t.best());
+    };
+    const std::string threads = std::to_string(all) + " threads";
+    row("text (.txt), 1 thread", text_1, rate(text_1, text_mb), "1 (reference)");
+    row("binary PLY (.ply), 1 thread", ply_1, rate(ply_1, ply_mb),
+        fmt("%.2fx faster than text (target >= 3)", text_1.best() / ply_1.best()));
+    row(("text (.txt), " + threads).c_str(), text_n, rate(text_n, text_mb),
+        fmt("%.2fx faster than 1 thread", text_1.best() / text_n.best()));
+    row(("binary PLY (.ply), " + threads).c_str(), ply_n, rate(ply_n, ply_mb),
+        fmt("%.2fx faster than text, ", text_n.best() / ply_n.best()) +
+            fmt("%.2fx than 1 thread", ply_1.best() / ply_n.best()));
 }
 
 /// Raw baseline: to_chars from `p` on; returns the end.
@@ -317,6 +357,8 @@ int main(int argc, char** argv) {
     row("read_positions (checked, positioned errors)", lib_r, per_mb(lib_r),
         fmt("%.2fx the raw read", lib_r.best() / raw_r.best()) +
             (lib_points == points && raw_points == points ? ", round trip exact" : ", ROUND TRIP DIFFERS"));
+    rule();
+    ply_table(scene, how, dir, all);
     rule();
     return 0;
 }
