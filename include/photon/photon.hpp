@@ -9,8 +9,11 @@
 #include <photon/core/photon.hpp>
 #include <photon/core/progress.hpp>
 #include <photon/io/output_files.hpp>
+#include <photon/io/output_plan.hpp>
 #include <photon/io/photon_file.hpp>
+#include <photon/io/photon_files.hpp>
 #include <photon/io/picture.hpp>
+#include <photon/io/ply.hpp>
 #include <photon/math/optics.hpp>
 #include <photon/math/ray.hpp>
 #include <photon/math/vec.hpp>

@@ -8,3 +8,10 @@ if(TARGET photon::openmesh)
     target_compile_options(test_io_ply PRIVATE -Wno-maybe-uninitialized)
   endif()
 endif()
+
+# photon-shoot --format, as a user runs it.
+if(TARGET photon-shoot)
+  photon_add_test(test_io_shoot shoot_format_test.cpp)
+  target_compile_definitions(test_io_shoot PRIVATE PHOTON_SHOOT="$<TARGET_FILE:photon-shoot>")
+  add_dependencies(test_io_shoot photon-shoot)
+endif()
