@@ -21,3 +21,18 @@ endif()
 add_executable(photon-accuracy accuracy.cpp)
 target_link_libraries(photon-accuracy PRIVATE photon::photon photon_warnings)
 target_compile_definitions(photon-accuracy PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# ---- png-bench (the output issue): the PNG encoders Debian has, on photon-shoot's pictures ----------
+# Built only where libpng, libspng (libspng-dev) and stb are all found; never required.
+find_package(PNG QUIET)
+find_path(PHOTON_SPNG_INCLUDE_DIR spng.h)
+find_library(PHOTON_SPNG_LIBRARY spng)
+find_path(PHOTON_BENCH_STB_DIR stb_image_write.h PATH_SUFFIXES stb)
+find_library(PHOTON_BENCH_STB_LIBRARY stb)
+if(PNG_FOUND AND PHOTON_SPNG_INCLUDE_DIR AND PHOTON_SPNG_LIBRARY AND PHOTON_BENCH_STB_DIR AND PHOTON_BENCH_STB_LIBRARY)
+  add_executable(png-bench png_bench.cpp)
+  target_include_directories(png-bench SYSTEM PRIVATE ${PHOTON_SPNG_INCLUDE_DIR} ${PHOTON_BENCH_STB_DIR})
+  target_link_libraries(png-bench PRIVATE photon::photon photon_warnings PNG::PNG ${PHOTON_SPNG_LIBRARY}
+                        ${PHOTON_BENCH_STB_LIBRARY})
+  target_compile_definitions(png-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+endif()

@@ -129,7 +129,8 @@ private:
     static void write_temporary(const std::filesystem::path& temporary, std::span<const std::string_view> pieces) {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) throw std::runtime_error("cannot write " + temporary.string());
-        for (const auto& piece : pieces) out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+        for (const auto& piece : pieces)
+            if (!piece.empty()) out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
         out.close();
         if (!out) throw std::runtime_error("cannot write " + temporary.string());
     }

@@ -44,6 +44,7 @@ public:
     void grow(std::size_t n) noexcept { size_ += std::min(n, capacity_ - size_); }
     /// Appends `bytes`.
     void append(std::string_view bytes) {
+        if (bytes.empty()) return; // memcpy's pointers must not be null, even for no bytes
         std::memcpy(reserve(bytes.size()), bytes.data(), bytes.size());
         size_ += bytes.size();
     }
