@@ -59,31 +59,37 @@ T property(const cloud& m, const char* name, cloud::VertexHandle v) {
     return m.property(h, v);
 }
 
-// Checks that OpenMesh reads `file` as the photons `first` then `second`.
+// What OpenMesh read from a file, against the photons `first` then `second`.
+struct read_back {
+    bool read = false;            // read_mesh succeeded
+    std::size_t vertices = 0;     // vertices it read
+    std::size_t wrong_points = 0; // photons whose position is off by more than float rounding
+    std::size_t wrong_fields = 0; // photons whose power, direction or surface differs
+};
+
 template <class Photons>
-void check_read_back(const std::filesystem::path& file, const Photons& first, const Photons& second) {
-    INFO(file.string());
+read_back read_with_openmesh(const std::filesystem::path& file, const Photons& first, const Photons& second) {
+    read_back out;
     cloud m;
     OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
     {
         const photon::detail::mute_openmesh mute;
-        REQUIRE(OpenMesh::IO::read_mesh(m, file.string(), options));
+        out.read = OpenMesh::IO::read_mesh(m, file.string(), options);
     }
-    REQUIRE(m.n_vertices() == first.size() + second.size());
-    std::size_t checked = 0;
+    out.vertices = m.n_vertices();
+    if (!out.read || out.vertices != first.size() + second.size()) return out;
+    std::size_t index = 0;
     for (const auto* photons : {&first, &second})
-        for (std::size_t i = 0; i < photons->size(); ++i, ++checked) {
+        for (std::size_t i = 0; i < photons->size(); ++i, ++index) {
             const photon::photon_t& p = (*photons)[i];
-            const cloud::VertexHandle v(static_cast<int>(checked));
+            const cloud::VertexHandle v(static_cast<int>(index));
             // OpenMesh 9 parses PLY positions through a float, whatever the file's type (see
             // tests/mesh/test_io.cpp): within half a float ulp, 2^-24 |x|.
             const auto at = m.point(v);
+            bool near = true;
             for (int k = 0; k < 3; ++k)
-                if (std::abs(at[k] - p.position()[k]) > 0x1p-24 * std::abs(p.position()[k])) {
-                    INFO("photon " << checked << " coordinate " << k << ": " << at[k] << " against "
-                                   << p.position()[k]);
-                    FAIL();
-                }
+                near = near && std::abs(at[k] - p.position()[k]) <= 0x1p-24 * std::abs(p.position()[k]);
+            out.wrong_points += near ? 0 : 1;
             // The floats and the uint are read as themselves: exact.
             const bool same = property<float>(m, "power_r", v) == float(p.power().x) &&
                               property<float>(m, "power_g", v) == float(p.power().y) &&
@@ -92,12 +98,20 @@ void check_read_back(const std::filesystem::path& file, const Photons& first, co
                               property<float>(m, "dy", v) == float(p.direction().y) &&
                               property<float>(m, "dz", v) == float(p.direction().z) &&
                               property<unsigned>(m, "surface", v) == p.surface();
-            if (!same) {
-                INFO("photon " << checked << ": power, direction or surface differs");
-                FAIL();
-            }
+            out.wrong_fields += same ? 0 : 1;
         }
-    CHECK(checked == m.n_vertices());
+    return out;
+}
+
+// Checks that OpenMesh reads `file` as the photons `first` then `second`.
+template <class Photons>
+void check_read_back(const std::filesystem::path& file, const Photons& first, const Photons& second) {
+    INFO(file.string());
+    const read_back r = read_with_openmesh(file, first, second);
+    REQUIRE(r.read);
+    REQUIRE(r.vertices == first.size() + second.size());
+    CHECK(r.wrong_points == 0);
+    CHECK(r.wrong_fields == 0);
 }
 
 } // namespace
@@ -157,5 +171,30 @@ TEST_CASE("an empty PLY photon file is a valid one", "[io][ply]") {
     files.commit();
     CHECK_FALSE(std::filesystem::exists(dir / "photons.txt"));
     check_read_back(dir / "photons.ply", none, none);
+    std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the read-back check finds one photon changed in the file", "[io][ply]") {
+    // The companion of the test above: the same check on a file where one photon's dy and
+    // another's x were changed after writing must report exactly those two photons.
+    const auto dir = fresh_dir();
+    const auto caustic = photons(500, 0.25);
+    const photon::pointer_storage none;
+    photon::output_plan plan;
+    photon::add_photon_files(plan, dir, caustic, none, {.text = false, .ply = true, .comments = {}});
+    photon::output_files files;
+    plan.run(files, 1);
+    files.commit();
+    std::string bytes = read_bytes(dir / "caustic.ply");
+    const std::size_t body = bytes.find("end_header\n") + 11;
+    const float other_dy = float(caustic[17].direction().y) + 0.25f;
+    photon::detail::put_little_endian(bytes.data() + body + 17 * photon::ply_record_size + 3 * 8 + 4 * 4, other_dy); // dy of photon 17
+    const double other_x = caustic[300].position().x * 1.001;
+    photon::detail::put_little_endian(bytes.data() + body + 300 * photon::ply_record_size, other_x); // x of photon 300
+    std::ofstream(dir / "changed.ply", std::ios::binary) << bytes;
+    const read_back r = read_with_openmesh(dir / "changed.ply", caustic, none);
+    REQUIRE(r.read);
+    CHECK(r.wrong_fields == 1);
+    CHECK(r.wrong_points == 1);
     std::filesystem::remove_all(dir);
 }
