@@ -5,7 +5,7 @@
 # three pictures) REPEATS times on 1 thread and on 2, in turns (1, 2, 1, 2, ...) so a change in the
 # load of a shared machine falls on both alike, each into a fresh folder under $TMPDIR. Prints
 # every run's wall-clock, processor (user + sys) time and output-phase time, then the medians and
-# the speed-up of the medians, with the load average before and after.
+# the speed-up of the medians (and of the fastest runs), with the load average before and after.
 set -euo pipefail
 bin=${1:?usage: whole_job.sh PHOTON_SHOOT [REPEATS] [SCENE] [-- ARGS]}
 repeats=${2:-9}
@@ -29,10 +29,12 @@ for ((i = 0; i < repeats; ++i)); do
   done
 done
 median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
+fastest() { tr ' ' '\n' | sed '/^$/d' | sort -g | head -1; }
 w1=$(echo "${wall[1]}" | median); w2=$(echo "${wall[2]}" | median)
 c1=$(echo "${cpu[1]}" | median); c2=$(echo "${cpu[2]}" | median)
 o1=$(echo "${out[1]}" | median); o2=$(echo "${out[2]}" | median)
 echo "median of $repeats, 1 thread:  $w1 s wall, $c1 s cpu, output $o1 s"
 echo "median of $repeats, 2 threads: $w2 s wall, $c2 s cpu, output $o2 s"
-awk "BEGIN {printf \"speed-up (median wall, 1 thread / 2 threads): %.2fx (target >= 1.8); output phase %.2fx\n\", $w1 / $w2, $o1 / $o2}"
+f1=$(echo "${wall[1]}" | fastest); f2=$(echo "${wall[2]}" | fastest)
+awk "BEGIN {printf \"speed-up (median wall, 1 thread / 2 threads): %.2fx (target >= 1.8); output phase %.2fx; fastest runs %.3f s / %.3f s = %.2fx\n\", $w1 / $w2, $o1 / $o2, $f1, $f2, $f1 / $f2}"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
