@@ -1,7 +1,8 @@
 // png-bench: the PNG encoders Debian has, on photon-shoot's three airball pictures (docs/performance.md,
 // "Output in parallel"): stb_image_write (what photon-shoot uses), libpng and libspng, each at its
-// default compression, one thread, in turns. Each line: the fastest and median time, the bytes,
-// and whether stb_image decodes the file to the same pixels.
+// default compression, one thread, in turns. Each line: the fastest and median wall-clock time, the
+// median processor time (the ratio uses it: on a shared machine it is what the work costs), the
+// bytes, and whether stb_image decodes the file to the same pixels.
 //   png-bench [--scene scenes/airball.txt] [--repeats 9]
 #include "bench_support.hpp"
 
@@ -117,7 +118,7 @@ int main(int argc, char** argv) {
         {"caustic", caustic.render()}, {"global", global.render()}, {"photons", both.render()}};
     std::printf("png-bench: %s pictures %dx%d, %d repeats, one thread, each encoder's default compression\n",
                 scene_path.c_str(), view.width, view.height, repeats);
-    std::printf("%-26s %10s %10s %9s %s\n", "", "fastest", "median", "bytes", "ratio");
+    std::printf("%-26s %10s %10s %10s %9s %s\n", "", "fastest", "median", "cpu", "bytes", "ratio (cpu)");
     using encoder = std::string (*)(const photon::raster&);
     const std::vector<std::pair<const char*, encoder>> encoders = {
         {"stb_image_write", stb_png}, {"libpng 1.6", libpng_png}, {"libspng 0.7", spng_png}};
@@ -128,8 +129,8 @@ int main(int argc, char** argv) {
             jobs.push_back([&, e] { out[e] = encoders[e].second(image); });
         const auto t = bench::time_interleaved(repeats, jobs);
         for (std::size_t e = 0; e < encoders.size(); ++e)
-            std::printf("%-8s %-17s %7.1f ms %7.1f ms %9zu %.2fx stb's time%s\n", name, encoders[e].first,
-                        1e3 * t[e].best(), 1e3 * t[e].median(), out[e].size(), t[e].best() / t[0].best(),
+            std::printf("%-8s %-17s %7.1f ms %7.1f ms %7.1f ms %9zu %.2fx stb's time%s\n", name, encoders[e].first,
+                        1e3 * t[e].best(), 1e3 * t[e].median(), 1e3 * t[e].cpu, out[e].size(), t[e].cpu / t[0].cpu,
                         decodes_to(out[e], image) ? "" : ", PIXELS DIFFER");
     }
     return 0;
