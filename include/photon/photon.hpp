@@ -11,8 +11,11 @@
 #include <photon/io/deposit_file.hpp>
 #include <photon/io/output_files.hpp>
 #include <photon/io/output_folder.hpp>
+#include <photon/io/output_plan.hpp>
 #include <photon/io/photon_file.hpp>
+#include <photon/io/photon_files.hpp>
 #include <photon/io/picture.hpp>
+#include <photon/io/ply.hpp>
 #include <photon/math/optics.hpp>
 #include <photon/math/ray.hpp>
 #include <photon/math/vec.hpp>
