@@ -1,7 +1,8 @@
 // photon-render: an image of a scene from Jensen's photon maps (render/photon_map_renderer.hpp).
 // Reads a scene, shoots the caustic and global maps, renders the camera's film (direct light by
 // shadow rays, caustics from the caustic map, indirect light by final gathering over the global
-// map, or --preview: the global map read at the hit), and writes FILE: a linear HDR image, OpenEXR
+// map, or --preview: the global map read at the hit; or --method light-trace: a light-traced
+// reference, render/light_tracer.hpp, --photons a light), and writes FILE: a linear HDR image, OpenEXR
 // (.exr, 32-bit float RGB) when built with OpenEXR, else PFM (.pfm; either name picks the format),
 // plus FILE with the extension .png: the image scaled by 2^exposure and sRGB-encoded (--exposure;
 // auto maps the mean luminance of the lit pixels to 0.18). Prints the time of each stage; shows a
@@ -12,6 +13,7 @@
 #include <photon/io/hdr_image.hpp>
 #include <photon/io/output_files.hpp>
 #include <photon/photon.hpp>
+#include <photon/render/light_tracer.hpp>
 #include <photon/render/photon_map_renderer.hpp>
 #ifdef PHOTON_RENDER_WITH_OPENEXR
 #include <photon/io/exr_image.hpp>
@@ -20,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <stb_image_write.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -49,6 +52,7 @@ struct settings {
     bool progress = true;
     int width = 0, height = 0;
     photon::photon_map_options map;
+    photon::light_trace_options trace;
     photon::render_options shared;
 };
 
@@ -99,6 +103,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"photon-map", "light-trace"}))
         ->capture_default_str();
     constexpr std::size_t most_photons = 1'000'000'000;
+    app.add_option("--photons", how.trace.photons, "light-trace: photons emitted by each light")
+        ->check(CLI::Range(std::uint64_t(2), std::uint64_t(100'000'000'000)))
+        ->capture_default_str();
     app.add_option("--caustic", how.map.caustic_photons, "caustic map deposits")
         ->check(CLI::Range(std::size_t(0), most_photons))
         ->capture_default_str();
@@ -147,8 +154,8 @@ int main(int argc, char** argv) {
     }
     try {
         // ---- every argument, before any work ----
-        if (how.method == "light-trace")
-            throw bad_argument("--method light-trace: not in this build yet (the light tracer is on its own branch)");
+        const bool light_trace = how.method == "light-trace";
+        how.trace.max_bounce = how.map.max_bounce;
         how.map.filter = *photon::parse_filter(how.filter);
         if (how.preview) how.map.gather_rays = 0;
         how.shared.width = how.width;
@@ -171,6 +178,7 @@ int main(int argc, char** argv) {
         std::filesystem::path png_path = hdr_path;
         png_path.replace_extension(".png");
         if (auto bad = photon::check(how.map)) throw bad_argument(*bad);
+        if (auto bad = photon::check(how.trace)) throw bad_argument(*bad);
 
         auto start = clock_type::now();
         const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
@@ -190,30 +198,47 @@ int main(int argc, char** argv) {
                     how.shared.threads == 0 ? photon::hardware_threads() : how.shared.threads,
                     how.shared.threads == 1 ? "" : "s", static_cast<unsigned long long>(how.shared.seed));
 
-        // ---- photon maps ----
-        start = clock_type::now();
-        const photon::render_maps maps = photon::build_render_maps(scene, how.map, how.shared);
-        for (const photon::pass_stats* s : {&maps.caustic_stats, &maps.global_stats}) {
-            const char* kind = s->kind == photon::photon_kind::caustic ? "caustic" : "global";
-            if (s->skipped) std::printf("%-8s skipped: %s\n", kind, s->note.c_str());
-            else
-                std::printf("%-8s %zu deposits from %llu photons\n", kind, s->stored,
-                            static_cast<unsigned long long>(s->emitted));
-            if (s->gave_up) std::printf("%-8s warning: %s\n", "", s->note.c_str());
-        }
-        std::printf("maps     shot and built in %.3f s (k %zu, r_max %g, filter %s)\n", seconds_since(start),
-                    how.map.k, how.map.max_radius, how.filter.c_str());
+        photon::film film;
+        if (light_trace) {
+            // ---- light tracing: the reference (unbiased where the camera first sees a diffuse surface) ----
+            start = clock_type::now();
+            photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
+            how.shared.progress = [&bar](double fraction) { bar.update("trace", fraction); };
+            const photon::light_trace_result traced = photon::light_trace(scene, view, how.shared, how.trace);
+            bar.finish();
+            const auto mask = photon::light_trace_coverage(scene, view, how.shared);
+            const auto covered = std::count(mask.begin(), mask.end(), std::uint8_t(1));
+            std::printf("trace    %llu photons a light in %.3f s; image mean %.6g +- %.2g (1 SE); %lld of %zu pixels "
+                        "see a diffuse surface first (the rest are not a reference)\n",
+                        static_cast<unsigned long long>(traced.photons), seconds_since(start), traced.image_mean.x,
+                        traced.image_mean_error.x, static_cast<long long>(covered), mask.size());
+            film = traced.image;
+        } else {
+            // ---- photon maps ----
+            start = clock_type::now();
+            const photon::render_maps maps = photon::build_render_maps(scene, how.map, how.shared);
+            for (const photon::pass_stats* s : {&maps.caustic_stats, &maps.global_stats}) {
+                const char* kind = s->kind == photon::photon_kind::caustic ? "caustic" : "global";
+                if (s->skipped) std::printf("%-8s skipped: %s\n", kind, s->note.c_str());
+                else
+                    std::printf("%-8s %zu deposits from %llu photons\n", kind, s->stored,
+                                static_cast<unsigned long long>(s->emitted));
+                if (s->gave_up) std::printf("%-8s warning: %s\n", "", s->note.c_str());
+            }
+            std::printf("maps     shot and built in %.3f s (k %zu, r_max %g, filter %s)\n", seconds_since(start),
+                        how.map.k, how.map.max_radius, how.filter.c_str());
 
-        // ---- render ----
-        start = clock_type::now();
-        photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
-        how.shared.progress = [&bar](double fraction) { bar.update("render", fraction); };
-        const photon::film film = photon::photon_map_renderer(scene, maps, how.map).render(view, how.shared);
-        bar.finish();
-        std::printf("render   %s in %.3f s\n",
-                    how.map.gather_rays == 0 ? "preview (global map at the hit)"
-                                             : ("final gathering, " + std::to_string(how.map.gather_rays) + " rays").c_str(),
-                    seconds_since(start));
+            // ---- render ----
+            start = clock_type::now();
+            photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
+            how.shared.progress = [&bar](double fraction) { bar.update("render", fraction); };
+            film = photon::photon_map_renderer(scene, maps, how.map).render(view, how.shared);
+            bar.finish();
+            std::printf("render   %s in %.3f s\n",
+                        how.map.gather_rays == 0 ? "preview (global map at the hit)"
+                                                 : ("final gathering, " + std::to_string(how.map.gather_rays) + " rays").c_str(),
+                        seconds_since(start));
+        }
 
         // ---- write, all or nothing ----
         start = clock_type::now();
