@@ -34,3 +34,11 @@ if(nanoflann_FOUND)
 else()
   message(STATUS "photon: nanoflann not found, map-bench is not built")
 endif()
+
+# ---- render-bench (the rendering issue): error against time of the photon map and light tracing
+# against a long light-traced reference on the caustic scene, and the render stage on 1 and 2
+# threads. Run by hand: build-dir/bench/render-bench --out render-results; then
+# python3 bench/plot_rendering.py render-results docs/images/rendering-error-time.png.
+add_executable(render-bench render_bench.cpp)
+target_link_libraries(render-bench PRIVATE photon::photon photon_warnings)
+target_compile_definitions(render-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
