@@ -9,7 +9,7 @@
 //    runs, median of 3: the speed-up and the CPU time.
 // Writes DIR/study.csv and DIR/threads.csv (for bench/plot_rendering.py) and prints the tables.
 // Usage: render-bench [--out DIR] [--scene FILE] [--width W] [--height H] [--reference PHOTONS]
-//                     [--threads T] [--quick]
+//                     [--threads T] [--quick] [--threads-only (section 3 alone)]
 // The numbers in docs/rendering.md came from a machine shared with other jobs: read the ratios.
 #include "bench_support.hpp"
 
@@ -42,12 +42,13 @@ double cpu_now() { return double(std::clock()) / CLOCKS_PER_SEC; }
 } // namespace
 
 int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0); // a line at a time, also into a file
     std::string out = "render-results";
     std::string scene_path = std::string(PHOTON_SCENES_DIR) + "/cornell-glass.txt";
     int width = 64, height = 48;
     std::uint64_t reference_photons = 20'000'000;
     unsigned threads = 2;
-    bool quick = false;
+    bool quick = false, threads_only = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--out" && i + 1 < argc) out = argv[++i];
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
         else if (a == "--reference" && i + 1 < argc) reference_photons = std::strtoull(argv[++i], nullptr, 10);
         else if (a == "--threads" && i + 1 < argc) threads = unsigned(std::atoi(argv[++i]));
         else if (a == "--quick") quick = true;
+        else if (a == "--threads-only") threads_only = true;
         else {
             std::fprintf(stderr, "render-bench: unknown argument '%s'\n", a.c_str());
             return 2;
@@ -73,86 +75,89 @@ int main(int argc, char** argv) {
     shared.height = height;
     shared.threads = threads;
 
-    // ---- 1. the reference ----
-    photon::render_options ref_shared = shared;
-    ref_shared.seed = 1'000'003; // its own photons: independent of every run below
-    const double c0 = cpu_now();
-    photon::light_trace_result reference;
-    const double ref_time = bench::seconds([&] {
-        reference = photon::light_trace(scene, cam, ref_shared, {.photons = reference_photons});
-    });
-    const double ref_cpu = cpu_now() - c0;
-    const auto mask = photon::light_trace_coverage(scene, cam, shared);
-    std::size_t covered = 0;
-    double mean_se = 0.0, mean_value = 0.0;
-    for (std::size_t p = 0; p < mask.size(); ++p)
-        if (mask[p]) {
-            ++covered;
-            mean_se += photon::mean(reference.standard_error.pixels()[p]);
-            mean_value += photon::mean(reference.image.pixels()[p]);
-        }
-    std::printf("reference: %s, %d x %d, light tracing %llu photons, %.1f s (%.1f s CPU, %u threads); %zu of %zu pixels "
-                "covered; mean pixel %.4g, mean pixel SE %.3g (%.2f%%)\n",
-                scene_path.c_str(), width, height, static_cast<unsigned long long>(reference_photons), ref_time, ref_cpu,
-                threads, covered, mask.size(), mean_value / double(covered), mean_se / double(covered),
-                100.0 * mean_se / mean_value);
-
-    // ---- 2. the runs ----
-    std::vector<run_row> rows;
-    const auto compare = [&](const photon::film& f) {
-        return photon::compare_images(f, reference.image, mask, reference.standard_error);
-    };
-    struct pm_config {
-        std::size_t photons, k;
-        int gather, spp;
-    };
-    std::vector<pm_config> configs;
-    // Photons with k ~ sqrt(N) (the consistent schedule), final gathering and the preview; then k
-    // and the gather rays at 1e5 photons a map. 8 camera samples a pixel throughout.
-    for (const auto& [n, k] : {std::pair<std::size_t, std::size_t>{10'000, 32}, {40'000, 63}, {160'000, 126}, {640'000, 253}})
-        configs.push_back({n, k, 16, 8});
-    for (const auto& [n, k] : {std::pair<std::size_t, std::size_t>{10'000, 32}, {40'000, 63}, {160'000, 126}, {640'000, 253}})
-        configs.push_back({n, k, 0, 8});
-    for (std::size_t k : {25u, 50u, 100u, 400u}) configs.push_back({100'000, k, 16, 8});
-    for (int g : {4, 64}) configs.push_back({100'000, 100, g, 8});
-    if (quick) configs.resize(2);
     photon::render_options run_shared = shared;
     run_shared.seed = 7;
-    for (const pm_config& c : configs) {
-        photon::photon_map_options o;
-        o.caustic_photons = o.global_photons = c.photons;
-        o.k = c.k;
-        o.gather_rays = c.gather;
-        run_shared.samples_per_pixel = c.spp;
-        photon::film image;
-        const double cpu0 = cpu_now();
-        const double s = bench::seconds([&] {
-            const photon::render_maps maps = photon::build_render_maps(scene, o, run_shared);
-            image = photon::photon_map_renderer(scene, maps, o).render(cam, run_shared);
-        });
-        rows.push_back({"photon-map", c.photons, c.k, c.gather, c.spp, s, cpu_now() - cpu0, compare(image)});
-    }
-    std::vector<std::uint64_t> lt_counts = {30'000, 100'000, 300'000, 1'000'000, 3'000'000};
-    if (quick) lt_counts.resize(2);
-    for (const std::uint64_t n : lt_counts) {
-        photon::light_trace_result r;
-        const double cpu0 = cpu_now();
-        const double s = bench::seconds([&] { r = photon::light_trace(scene, cam, run_shared, {.photons = n}); });
-        rows.push_back({"light-trace", n, 0, 0, 0, s, cpu_now() - cpu0, compare(r.image)});
-    }
     std::filesystem::create_directories(out);
-    std::ofstream csv(out + "/study.csv");
-    csv << "method,photons,k,gather,spp,seconds,cpu_seconds,rmse,rel_mse,corrected_rmse\n";
-    std::printf("\n%-12s %9s %5s %6s %4s %9s %9s %11s %11s %11s\n", "method", "photons", "k", "gather", "spp", "wall s",
-                "CPU s", "RMSE", "relMSE", "RMSE-noise");
-    for (const run_row& r : rows) {
-        const double corrected = std::sqrt(std::max(0.0, r.error.noise_corrected_mse));
-        std::printf("%-12s %9llu %5zu %6d %4d %9.2f %9.2f %11.4g %11.4g %11.4g\n", r.method.c_str(),
-                    static_cast<unsigned long long>(r.photons), r.k, r.gather, r.spp, r.seconds, r.cpu, r.error.rmse,
-                    r.error.rel_mse, corrected);
-        csv << r.method << ',' << r.photons << ',' << r.k << ',' << r.gather << ',' << r.spp << ',' << r.seconds << ','
-            << r.cpu << ',' << r.error.rmse << ',' << r.error.rel_mse << ',' << corrected << '\n';
-    }
+    if (!threads_only) {
+        // ---- 1. the reference ----
+        photon::render_options ref_shared = shared;
+        ref_shared.seed = 1'000'003; // its own photons: independent of every run below
+        const double c0 = cpu_now();
+        photon::light_trace_result reference;
+        const double ref_time = bench::seconds([&] {
+            reference = photon::light_trace(scene, cam, ref_shared, {.photons = reference_photons});
+        });
+        const double ref_cpu = cpu_now() - c0;
+        const auto mask = photon::light_trace_coverage(scene, cam, shared);
+        std::size_t covered = 0;
+        double mean_se = 0.0, mean_value = 0.0;
+        for (std::size_t p = 0; p < mask.size(); ++p)
+            if (mask[p]) {
+                ++covered;
+                mean_se += photon::mean(reference.standard_error.pixels()[p]);
+                mean_value += photon::mean(reference.image.pixels()[p]);
+            }
+        std::printf("reference: %s, %d x %d, light tracing %llu photons, %.1f s (%.1f s CPU, %u threads); %zu of %zu pixels "
+                    "covered; mean pixel %.4g, mean pixel SE %.3g (%.2f%%)\n",
+                    scene_path.c_str(), width, height, static_cast<unsigned long long>(reference_photons), ref_time, ref_cpu,
+                    threads, covered, mask.size(), mean_value / double(covered), mean_se / double(covered),
+                    100.0 * mean_se / mean_value);
+
+        // ---- 2. the runs ----
+        std::vector<run_row> rows;
+        const auto compare = [&](const photon::film& f) {
+            return photon::compare_images(f, reference.image, mask, reference.standard_error);
+        };
+        struct pm_config {
+            std::size_t photons, k;
+            int gather, spp;
+        };
+        std::vector<pm_config> configs;
+        // Photons with k ~ sqrt(N) (the consistent schedule), final gathering and the preview; then k
+        // and the gather rays at 1e5 photons a map. 8 camera samples a pixel throughout.
+        for (const auto& [n, k] : {std::pair<std::size_t, std::size_t>{10'000, 32}, {40'000, 63}, {160'000, 126}, {640'000, 253}})
+            configs.push_back({n, k, 16, 8});
+        for (const auto& [n, k] : {std::pair<std::size_t, std::size_t>{10'000, 32}, {40'000, 63}, {160'000, 126}, {640'000, 253}})
+            configs.push_back({n, k, 0, 8});
+        for (std::size_t k : {25u, 50u, 100u, 400u}) configs.push_back({100'000, k, 16, 8});
+        for (int g : {4, 64}) configs.push_back({100'000, 100, g, 8});
+        if (quick) configs.resize(2);
+        for (const pm_config& c : configs) {
+            photon::photon_map_options o;
+            o.caustic_photons = o.global_photons = c.photons;
+            o.k = c.k;
+            o.gather_rays = c.gather;
+            run_shared.samples_per_pixel = c.spp;
+            photon::film image;
+            const double cpu0 = cpu_now();
+            const double s = bench::seconds([&] {
+                const photon::render_maps maps = photon::build_render_maps(scene, o, run_shared);
+                image = photon::photon_map_renderer(scene, maps, o).render(cam, run_shared);
+            });
+            rows.push_back({"photon-map", c.photons, c.k, c.gather, c.spp, s, cpu_now() - cpu0, compare(image)});
+        }
+        std::vector<std::uint64_t> lt_counts = {30'000, 100'000, 300'000, 1'000'000, 3'000'000};
+        if (quick) lt_counts.resize(2);
+        for (const std::uint64_t n : lt_counts) {
+            photon::light_trace_result r;
+            const double cpu0 = cpu_now();
+            const double s = bench::seconds([&] { r = photon::light_trace(scene, cam, run_shared, {.photons = n}); });
+            rows.push_back({"light-trace", n, 0, 0, 0, s, cpu_now() - cpu0, compare(r.image)});
+        }
+        std::ofstream csv(out + "/study.csv");
+        csv << "method,photons,k,gather,spp,seconds,cpu_seconds,rmse,rel_mse,corrected_rmse\n";
+        std::printf("\n%-12s %9s %5s %6s %4s %9s %9s %11s %11s %11s\n", "method", "photons", "k", "gather", "spp", "wall s",
+                    "CPU s", "RMSE", "relMSE", "RMSE-noise");
+        for (const run_row& r : rows) {
+            const double corrected = std::sqrt(std::max(0.0, r.error.noise_corrected_mse));
+            std::printf("%-12s %9llu %5zu %6d %4d %9.2f %9.2f %11.4g %11.4g %11.4g\n", r.method.c_str(),
+                        static_cast<unsigned long long>(r.photons), r.k, r.gather, r.spp, r.seconds, r.cpu, r.error.rmse,
+                        r.error.rel_mse, corrected);
+            csv << r.method << ',' << r.photons << ',' << r.k << ',' << r.gather << ',' << r.spp << ',' << r.seconds << ','
+                << r.cpu << ',' << r.error.rmse << ',' << r.error.rel_mse << ',' << corrected << '\n';
+        }
+
+    } // !threads_only
 
     // ---- 3. threads: the render stage ----
     photon::photon_map_options o;
