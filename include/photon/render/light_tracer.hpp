@@ -94,16 +94,16 @@ struct light_trace_result {
 
 /// One splat: a pixel (row-major, top row first) and what is added to it.
 struct light_splat {
-    std::size_t pixel;
-    dvec3 value;
+    std::size_t pixel; ///< row-major index, top row first
+    dvec3 value;       ///< radiance times N (the film is divided by the photon count at the end)
 };
 
 /// The light tracer's event policy: connect each diffuse vertex to the eye, then go on by the BSDF.
 template <class Scene, class Bsdf = course_bsdf>
 struct light_trace_events {
-    const Scene* scene;
-    camera view;   ///< the film's camera (its width x height)
-    Bsdf bsdf{};
+    const Scene* scene;      ///< the scene shadow rays are cast in
+    camera view;             ///< the film's camera (its width x height)
+    Bsdf bsdf{};             ///< the BSDF photons scatter by and vertices are connected with
     double importance_scale; ///< h^2 / A (see the file comment)
 
     /// The eye's splat of vertex e (if any) into `out`, then the BSDF's next direction or a stop.
