@@ -74,3 +74,11 @@ if(PNG_FOUND AND PHOTON_SPNG_INCLUDE_DIR AND PHOTON_SPNG_LIBRARY AND PHOTON_BENC
                         ${PHOTON_BENCH_STB_LIBRARY})
   target_compile_definitions(png-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 endif()
+
+# ---- render-bench (the rendering issue): error against time of the photon map and light tracing
+# against a long light-traced reference on the caustic scene, and the render stage on 1 and 2
+# threads. Run by hand: build-dir/bench/render-bench --out render-results; then
+# python3 bench/plot_rendering.py render-results docs/images/rendering-error-time.png.
+add_executable(render-bench render_bench.cpp)
+target_link_libraries(render-bench PRIVATE photon::photon photon_warnings)
+target_compile_definitions(render-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
