@@ -1,0 +1,76 @@
+#pragma once
+/// \file
+/// `sppm_events<Bsdf>`: SPPM's photon path as an event policy over the one walk (walk.hpp;
+/// rendering-notes, "Progressive photon mapping"). At every event from bounce 1 on (bounce 0, the
+/// light's direct hit, is the shadow rays' Ld) on a surface with a diffuse lobe, the photon is
+/// splatted into each visible point whose radius covers the hit: the splat (pixel, f Phi, where f
+/// is the visible point's diffuse f from its w_o to w_i = -direction) is appended to the sink, the
+/// batch's splat log, which the renderer merges into the pixels in batch order. Nothing is stored
+/// for later lookups: no photon map. Then the photon goes on by the BSDF (importance transport)
+/// until Russian roulette absorbs it, as jensen_events' global pass does.
+/// Conventions (path_event.hpp): the photon's direction points into the surface; normals are the
+/// shapes' own, unflipped; the BSDF finds the side.
+#include <photon/math/vec.hpp>
+#include <photon/random/uniform_random_source.hpp>
+#include <photon/render/hash_grid.hpp>
+#include <photon/scene/material.hpp>
+#include <photon/trace/bsdf_policy.hpp>
+#include <photon/trace/jensen_events.hpp>
+#include <photon/trace/path_event.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace photon {
+
+/// A camera path's first diffuse vertex in one SPPM iteration.
+struct visible_point {
+    dvec3 position{0.0};           ///< the vertex
+    dvec3 normal{0.0};             ///< the shape's unit normal there (unflipped)
+    dvec3 wo{0.0};                 ///< unit, toward the previous vertex (the viewer)
+    dvec3 beta{0.0};               ///< the camera path's throughput to here
+    double error_scale = 0.0;      ///< the hit's rounding magnitude (surface_hit::error_scale)
+    const material* mat = nullptr; ///< its material; nullptr: the pixel has no visible point
+};
+
+/// One photon's contribution to one pixel: f Phi (without the pixel's beta) and a count of 1.
+struct sppm_splat {
+    std::uint32_t pixel = 0; ///< row-major pixel index
+    dvec3 value{0.0};        ///< f(wo, wi) Phi_photon
+};
+
+/// Splat into covering visible points, then scatter by the BSDF (see the file comment).
+template <bsdf_policy Bsdf>
+struct sppm_events {
+    Bsdf bsdf{};
+    const hash_grid* grid = nullptr;                     ///< over the visible points
+    const std::vector<visible_point>* points = nullptr;  ///< one a pixel
+    const std::vector<double>* radii = nullptr;          ///< each pixel's current radius
+
+    /// The event: splat (bounce >= 1, diffuse lobe), then scatter by the BSDF or stop.
+    template <class Hit, uniform_random_source Rng, record_sink<sppm_splat> Sink>
+    [[nodiscard]] event_step at_event(const path_event<Hit>& e, Rng& rng, Sink& out) const {
+        const dvec3 n(e.hit.normal);
+        const dvec3 u = e.photon.direction();
+        const dvec3 x(e.hit.point);
+        if (!is_finite(x) || !is_finite(e.photon.power())) return event_step::stop(path_end::non_finite);
+        if (e.path.bounce >= 1 && bsdf.has_diffuse(e.material)) {
+            for (const std::uint32_t i : grid->candidates(x)) {
+                const visible_point& vp = (*points)[i];
+                const double r = (*radii)[i];
+                const dvec3 d = vp.position - x;
+                if (!(glm::dot(d, d) < r * r)) continue;
+                const dvec3 f = bsdf.f(*vp.mat, vp.wo, -u, vp.normal);
+                if (!(mean(f) > 0.0)) continue; // the photon arrived on the other side
+                out.push_back(sppm_splat{i, f * dvec3(e.photon.power())});
+            }
+        }
+        const double u_lobe = rng.uniform();
+        const glm::dvec2 u_dir{rng.uniform(), rng.uniform()};
+        const auto s = bsdf.sample(e.material, -u, n, u_lobe, u_dir, transport_mode::importance);
+        if (!s) return event_step::stop(path_end::absorbed);
+        return event_step::scatter(s->wi, dvec3(e.photon.power()) * s->weight, scatter_kind_of(s->lobe));
+    }
+};
+
+} // namespace photon
