@@ -34,3 +34,9 @@ if(nanoflann_FOUND)
 else()
   message(STATUS "photon: nanoflann not found, map-bench is not built")
 endif()
+
+# ---- sppm-bench (the SPPM issue): RMSE against iterations (log-log slope), the caustic seen in the
+# mirror, 1 against 2 threads. Run by hand: build-dir/bench/sppm-bench (docs/rendering.md, "SPPM").
+add_executable(sppm-bench sppm_bench.cpp)
+target_link_libraries(sppm-bench PRIVATE photon::photon photon_warnings)
+target_compile_definitions(sppm-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -13,6 +13,7 @@
 #include <photon/io/output_files.hpp>
 #include <photon/photon.hpp>
 #include <photon/render/photon_map_renderer.hpp>
+#include <photon/render/sppm.hpp>
 #ifdef PHOTON_RENDER_WITH_OPENEXR
 #include <photon/io/exr_image.hpp>
 #endif
@@ -21,6 +22,7 @@
 #include <stb_image_write.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +51,8 @@ struct settings {
     bool progress = true;
     int width = 0, height = 0;
     photon::photon_map_options map;
+    photon::sppm_options sppm;
+    int checkpoint = 0; // sppm: write the image every K iterations (0: only at the end and on Ctrl-C)
     photon::render_options shared;
 };
 
@@ -81,6 +85,10 @@ void check_writable(const std::filesystem::path& target, const char* option) {
     std::filesystem::remove(probe, e);
 }
 
+/// Set by SIGINT (Ctrl-C); SPPM checks it between iterations, writes its last complete image and stops.
+volatile std::sig_atomic_t interrupted = 0;
+extern "C" void on_interrupt(int) { interrupted = 1; }
+
 double seconds_since(clock_type::time_point start) {
     return std::chrono::duration<double>(clock_type::now() - start).count();
 }
@@ -95,8 +103,8 @@ int main(int argc, char** argv) {
                    with_exr ? "HDR image: .exr (OpenEXR, float RGB) or .pfm; a .png beside it"
                             : "HDR image: .pfm (this build has no OpenEXR); a .png beside it")
         ->capture_default_str();
-    app.add_option("--method", how.method, "photon-map (Jensen's two passes) or light-trace (a reference)")
-        ->check(CLI::IsMember({"photon-map", "light-trace"}))
+    app.add_option("--method", how.method, "photon-map (Jensen's two passes), sppm (progressive) or light-trace (a reference)")
+        ->check(CLI::IsMember({"photon-map", "sppm", "light-trace"}))
         ->capture_default_str();
     constexpr std::size_t most_photons = 1'000'000'000;
     app.add_option("--caustic", how.map.caustic_photons, "caustic map deposits")
@@ -126,6 +134,22 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--max-bounce", how.map.max_bounce, "photon paths end after this many events")
         ->check(CLI::Range(0, 100'000))
+        ->capture_default_str();
+    app.add_option("--iterations", how.sppm.iterations, "sppm: iterations (camera pass + photon pass each)")
+        ->check(CLI::Range(1, 100'000'000))
+        ->capture_default_str();
+    app.add_option("--photons-per-iteration", how.sppm.photons_per_iteration, "sppm: photons emitted per iteration")
+        ->check(CLI::Range(std::size_t(1), most_photons))
+        ->capture_default_str();
+    app.add_option("--radius", how.sppm.initial_radius, "sppm: initial gathering radius of every pixel (scene units)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    app.add_option("--alpha", how.sppm.alpha, "sppm: fraction of new photons kept per iteration (2/3)")
+        ->check(CLI::Range(1e-9, 1.0))
+        ->capture_default_str();
+    app.add_option("--checkpoint", how.checkpoint,
+                   "sppm: write the image so far every K iterations (0: at the end only; always on Ctrl-C)")
+        ->check(CLI::Range(0, 100'000'000))
         ->capture_default_str();
     app.add_option("--width", how.width, "film width (default: the camera's pixeldim)")->check(CLI::Range(2, 16384));
     app.add_option("--height", how.height, "film height (default: the camera's pixeldim)")->check(CLI::Range(2, 16384));
@@ -171,6 +195,7 @@ int main(int argc, char** argv) {
         std::filesystem::path png_path = hdr_path;
         png_path.replace_extension(".png");
         if (auto bad = photon::check(how.map)) throw bad_argument(*bad);
+        if (auto bad = photon::check(how.sppm)) throw bad_argument(*bad);
 
         auto start = clock_type::now();
         const auto description = photon::read_scene_file(how.scene, {.lenient = how.lenient});
@@ -189,6 +214,60 @@ int main(int argc, char** argv) {
                     how.scene.c_str(), seconds_since(start), view.width, view.height, how.shared.samples_per_pixel,
                     how.shared.threads == 0 ? photon::hardware_threads() : how.shared.threads,
                     how.shared.threads == 1 ? "" : "s", static_cast<unsigned long long>(how.shared.seed));
+
+        const auto write_image = [&](const photon::film& film, double& stops_used) {
+            const photon::hdr_image image{film.width(), film.height(), film.pixels()};
+            stops_used = auto_exposure ? photon::auto_exposure(image) : stops;
+            photon::output_files files;
+#ifdef PHOTON_RENDER_WITH_OPENEXR
+            files.write(hdr_path, extension == ".exr" ? photon::exr_bytes(image) : photon::pfm_bytes(image));
+#else
+            files.write(hdr_path, photon::pfm_bytes(image));
+#endif
+            files.write(png_path, png_bytes(photon::tone_map(image, stops_used)));
+            files.commit(); // temporaries renamed into place: a reader sees the old image or the new one
+        };
+        if (how.method == "sppm") {
+            // ---- SPPM: iterations, checkpoints, Ctrl-C ----
+            std::printf("sppm     %d iterations of %zu photons, radius %g, alpha %g, checkpoint %s\n",
+                        how.sppm.iterations, how.sppm.photons_per_iteration, how.sppm.initial_radius, how.sppm.alpha,
+                        how.checkpoint > 0 ? ("every " + std::to_string(how.checkpoint) + " iterations").c_str()
+                                           : "at the end (and on Ctrl-C)");
+            std::signal(SIGINT, on_interrupt);
+            photon::sppm_renderer renderer(scene, view, how.sppm, how.shared);
+            photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
+            start = clock_type::now();
+            double stops_used = 0.0;
+            int written = 0;
+            while (renderer.iterations_done() < how.sppm.iterations && !interrupted) {
+                renderer.iterate();
+                const int done = renderer.iterations_done();
+                const double per = seconds_since(start) / done;
+                char label[96];
+                std::snprintf(label, sizeof label, "sppm %d/%d, %.3g s/it", done, how.sppm.iterations, per);
+                bar.update(label, double(done) / how.sppm.iterations);
+                if (how.checkpoint > 0 && done % how.checkpoint == 0 && done < how.sppm.iterations) {
+                    write_image(renderer.image(), stops_used);
+                    written = done;
+                }
+            }
+            bar.finish();
+            const int done = renderer.iterations_done();
+            const double total = seconds_since(start);
+            if (done > 0 && written != done) write_image(renderer.image(), stops_used);
+            const photon::dvec3 mean = renderer.image().mean();
+            std::printf("render   sppm %d iteration%s in %.3f s (%.3g s an iteration)%s\n", done, done == 1 ? "" : "s", total,
+                        done > 0 ? total / done : 0.0, interrupted ? "; interrupted" : "");
+            if (done == 0) {
+                std::printf("wrote    nothing: interrupted before the first iteration ended\n");
+                return 130;
+            }
+            std::printf("wrote    %s (linear radiance, W sr^-1 m^-2; mean %.6g %.6g %.6g) and %s (exposure %+.3g stops%s, "
+                        "sRGB) after %d iterations\n",
+                        hdr_path.string().c_str(), mean.x, mean.y, mean.z, png_path.string().c_str(), stops_used,
+                        auto_exposure ? ", auto" : "", done);
+            return interrupted ? 130 : 0;
+        }
 
         // ---- photon maps ----
         start = clock_type::now();
