@@ -4,11 +4,11 @@
 //    the least-squares fit of log RMSE on log I, with the slope's standard error (OLS, n - 2 dof).
 //    Theory: MSE ~ I^(-2/3) at alpha = 2/3 (Knaus and Zwicker 2011), so RMSE ~ I^(-1/3);
 // 2. the caustic seen in the mirror ball: the pixels whose centre ray hits the mirror ball and,
-//    reflected, the floor within 0.6 of the point under the glass ball (the caustic); their mean
+//    reflected, the floor within 0.8 of the point under the glass ball (the caustic); their mean
 //    for each seed after 4, 16, 64 iterations: the spread across seeds falls, the means agree;
 // 3. threads: the same render on 1 and 2 threads, wall and CPU seconds, interleaved, and the
 //    image bits compared.
-// Usage: sppm-bench [--reference N] [--seeds S] [--photons P] (defaults 512, 3, 20000; 64 x 48).
+// Usage: sppm-bench [--reference N] [--seeds S] [--photons P] (defaults 512, 3, 20000; 96 x 72).
 #include "bench_support.hpp"
 
 #include <photon/render/sppm.hpp>
@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
     o.photons_per_iteration = photons;
     o.initial_radius = 0.15;
     photon::render_options shared;
-    shared.width = 64;
-    shared.height = 48;
+    shared.width = 96;
+    shared.height = 72;
     shared.threads = 2;
     std::printf("sppm-bench: mirror-caustic %d x %d, %zu photons an iteration, r0 %g, alpha %.4g, 2 threads "
                 "(the machine is shared: times are indicative)\n",
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
 
     // ---- the caustic region seen in the mirror ball ----
     const photon::camera view = photon::film_camera(*scene.view(), shared);
-    const dvec3 caustic(2.6, 0.0, -5.5);
+    const dvec3 caustic(3.0, 0.0, -3.0); // under the glass ball (scenes/mirror-caustic.txt)
     std::vector<std::size_t> region;
     for (int row = 0; row < view.height; ++row)
         for (int column = 0; column < view.width; ++column) {
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
             const dvec3 w = photon::reflect(dvec3(r.direction()), dvec3(h->normal));
             const auto g = scene.closest_hit(photon::ray_t(photon::spawn_origin(*h, w), w));
             if (!g || scene.material_at(*g).name != "white" || std::fabs(double(g->point.y)) > 1e-6) continue;
-            if (glm::length(dvec3(g->point) - caustic) < 0.6) region.push_back(std::size_t(row) * view.width + column);
+            if (glm::length(dvec3(g->point) - caustic) < 0.8) region.push_back(std::size_t(row) * view.width + column);
         }
     const auto region_mean = [&](const photon::film& f) {
         double s = 0.0;
