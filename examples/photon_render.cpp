@@ -210,8 +210,10 @@ int main(int argc, char** argv) {
         if (auto bad = photon::check(how.shared, view)) throw bad_argument(*bad);
         check_writable(hdr_path, "--out");
         check_writable(png_path, "--out (its .png)");
-        std::printf("scene    %s read in %.3f s; film %d x %d, %d samples a pixel, %u thread%s, seed %llu\n",
-                    how.scene.c_str(), seconds_since(start), view.width, view.height, how.shared.samples_per_pixel,
+        std::printf("scene    %s read in %.3f s; film %d x %d, %d %s a pixel, %u thread%s, seed %llu\n",
+                    how.scene.c_str(), seconds_since(start), view.width, view.height,
+                    how.method == "sppm" ? 1 : how.shared.samples_per_pixel,
+                    how.method == "sppm" ? "camera path an iteration" : "samples",
                     how.shared.threads == 0 ? photon::hardware_threads() : how.shared.threads,
                     how.shared.threads == 1 ? "" : "s", static_cast<unsigned long long>(how.shared.seed));
 
