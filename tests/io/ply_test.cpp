@@ -4,7 +4,7 @@
 #include <photon/io/output_plan.hpp>
 #include <photon/io/photon_files.hpp>
 #include <photon/io/ply.hpp>
-#include <photon/mesh/io.hpp> // detail::mute_openmesh
+#include <photon/mesh/openmesh_io.hpp> // detail::mute_openmesh
 #include <photon/store/storage.hpp>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
