@@ -184,7 +184,7 @@ TEST_CASE("photon-shoot: unknown options and values exit 2 with the option named
     auto r = shoot(scene + " --streams sideways", dir);
     CHECK(r.status == 2);
     CHECK_THAT(r.err, Catch::Contains("--streams: sideways not in {auto,sequential,keyed}"));
-    r = shoot(scene + " --policy jensen", dir);
+    r = shoot(scene + " --policy jensn", dir); // a misspelt bundle name
     CHECK(r.status == 2);
     CHECK_THAT(r.err, Catch::Contains("--policy"));
     r = shoot(scene + " --photons 10", dir);

@@ -17,12 +17,14 @@ set(floor_mesh 6)
 set(floor_embree 7)
 set(floor_render 7)
 set(floor_mpi 8)
-# Which folder alone may include a third-party header (GLM and the standard library are everyone's).
+# Which folder, or which header, alone may include a third-party library (GLM and the standard
+# library are everyone's): OpenMesh the mesh extension, Embree its backend's one header, MPI the
+# mpi/ extension, OpenEXR the EXR writer.
 set(owner_OpenMesh mesh)
-set(owner_embree3 embree)
+set(owner_embree3 mesh/embree_mesh.hpp)
 set(owner_mpi mpi)
-set(owner_OpenEXR io)
-set(owner_Imath io)
+set(owner_OpenEXR io/exr_image.hpp)
+set(owner_Imath io/exr_image.hpp)
 
 if(NOT ROOT)
   message(FATAL_ERROR "floors.cmake: pass -DROOT=<source dir>")
@@ -58,7 +60,7 @@ foreach(h IN LISTS headers)
       string(APPEND errors "include/photon/${h}: includes <${inc}>: CGAL is for tests and photon-check only\n")
     elseif(inc MATCHES "^(OpenMesh|embree3|mpi|OpenEXR|Imath)[/.]")
       set(lib "${CMAKE_MATCH_1}")
-      if(NOT from STREQUAL owner_${lib})
+      if(NOT from STREQUAL owner_${lib} AND NOT h STREQUAL owner_${lib})
         string(APPEND errors "include/photon/${h}: includes <${inc}>: only ${owner_${lib}}/ may include ${lib}\n")
       endif()
     endif()

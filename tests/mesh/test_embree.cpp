@@ -107,7 +107,7 @@ TEST_CASE("scene<sphere, plane, embree_mesh> loads the mesh scene files and trac
     using embree_scene = scene<sphere, plane, embree_mesh>;
     for (const char* name : {"glass-mesh-over-floor.txt", "airball-mesh.txt"}) {
         INFO(name);
-        const auto d = read_scene_file(std::string(PHOTON_SCENES_DIR) + "/" + name);
+        const auto d = read_scene_file<mesh_scene_grammar>(std::string(PHOTON_SCENES_DIR) + "/" + name);
         const auto s = make_scene<embree_scene>(d);
         const auto meshes = s.objects<embree_mesh>();
         REQUIRE(meshes.size() == 1);
