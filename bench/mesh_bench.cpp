@@ -153,6 +153,13 @@ void run(const std::string& name, const photon::indexed_mesh<double>& input) {
 
 int main(int argc, char** argv) {
     const std::filesystem::path dir = argc > 1 ? argv[1] : PHOTON_CGAL_MESHES_DIR;
+    // The arguments before the work: a folder that is not there is a bad argument (exit 2), not a
+    // run with no meshes.
+    if (std::error_code ec; !std::filesystem::is_directory(dir, ec)) {
+        std::fprintf(stderr, "mesh-bench: DIR: '%s' is not a folder (usage: mesh-bench [DIR [MESH...]])\n",
+                     dir.string().c_str());
+        return 2;
+    }
     // mesh-bench [DIR [MESH...]]: the named meshes of DIR only (e.g. elephant.off bunny00.off).
     std::vector<std::string> only(argv + std::min(argc, 2), argv + argc);
     std::printf("| mesh | triangles | depth | build ms | BVH rays/s | hits | Embree rays/s | BVH / Embree | "

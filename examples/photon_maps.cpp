@@ -17,6 +17,8 @@
 #include <photon/photon.hpp>
 #include <photon/trace/jensen.hpp>
 
+#include "arguments.hpp"
+
 #include "false_colour.hpp"
 
 #include <CLI/CLI.hpp>
@@ -26,6 +28,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -138,7 +141,9 @@ int main(int argc, char** argv) {
     app.add_option("--global-top", how.global_top, "percentile of the lit pixels the global scale tops at")->check(CLI::Range(1.0, 100.0))->capture_default_str();
     app.add_option("--width", how.width, "picture width (0: the camera's)")->check(CLI::Range(0, 8192));
     app.add_option("--height", how.height, "picture height (0: the camera's)")->check(CLI::Range(0, 8192));
-    app.add_option("--seed", how.seed, "random seed")->capture_default_str();
+    app.add_option("--seed", how.seed, "random seed")
+        ->check(photon::examples::whole_number(std::numeric_limits<std::uint64_t>::max()))
+        ->capture_default_str();
     app.add_option("--max-bounce", how.max_bounce, "stop paths after this many bounces")->check(CLI::Range(0, 100000))->capture_default_str();
     app.add_option("--threads", how.threads, "threads (0: all cores)")->check(CLI::Range(0u, 4096u))->capture_default_str();
     app.add_option("--out", how.out, "output folder")->capture_default_str();

@@ -18,12 +18,15 @@
 #include <photon/render/sppm.hpp>
 #ifdef PHOTON_RENDER_WITH_OPENEXR
 #include <photon/io/exr_image.hpp>
+
+#include "arguments.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
 #include <stb_image_write.h>
 
 #include <chrono>
+#include <limits>
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
@@ -162,7 +165,9 @@ int main(int argc, char** argv) {
     app.add_option("--height", how.height, "film height (default: the camera's pixeldim)")->check(CLI::Range(2, 16384));
     app.add_option("--exposure", how.exposure, "PNG exposure in stops, or auto (mean lit luminance to 0.18)")
         ->capture_default_str();
-    app.add_option("--seed", how.shared.seed, "random seed")->capture_default_str();
+    app.add_option("--seed", how.shared.seed, "random seed")
+        ->check(photon::examples::whole_number(std::numeric_limits<std::uint64_t>::max()))
+        ->capture_default_str();
     how.shared.threads = photon::hardware_threads();
     app.add_option("--threads", how.shared.threads, "threads (0: all cores); the image does not depend on it")
         ->check(CLI::Range(0u, 4096u))

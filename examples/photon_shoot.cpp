@@ -14,6 +14,8 @@
 #include <photon/io/photon_files.hpp>
 #include <photon/photon.hpp>
 #include <photon/trace/jensen.hpp>
+
+#include "arguments.hpp"
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
 #endif
@@ -234,24 +236,6 @@ int run_jensen(const scene_type& scene, const settings& how) {
 
 } // namespace
 
-namespace {
-/// A whole decimal number from 0 to `most`, checked on the text before CLI11 converts it: CLI11
-/// alone wraps `-1` into an unsigned (seed 18446744073709551615), reads `0x10` as 16, saturates
-/// what overflows and takes '' as 0.
-CLI::Validator whole_number(std::uint64_t most) {
-    return CLI::Validator(
-        [most](std::string& text) -> std::string {
-            std::uint64_t value = 0;
-            const char* const end = text.data() + text.size();
-            const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-            const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
-            if (!digits || ec != std::errc{} || ptr != end || value > most)
-                return "expected a whole number from 0 to " + std::to_string(most) + ", got '" + text + "'";
-            return {};
-        },
-        "0.." + std::to_string(most), "whole number");
-}
-} // namespace
 
 int main(int argc, char** argv) {
     settings how;
@@ -260,25 +244,25 @@ int main(int argc, char** argv) {
     app.add_option("scene", how.scene, "scene file (e.g. scenes/airball.txt)")->required();
     constexpr std::size_t most_photons = 1'000'000'000; // 80 GB of photons: surely a typo
     app.add_option("--caustic", how.caustic, "caustic photons to store")
-        ->check(whole_number(most_photons))
+        ->check(photon::examples::whole_number(most_photons))
         ->capture_default_str();
     app.add_option("--global", how.global, "global photons to store")
-        ->check(whole_number(most_photons))
+        ->check(photon::examples::whole_number(most_photons))
         ->capture_default_str();
     app.add_option("--policy", how.policy, "policy bundle: spec (the assignment), physical, or jensen (photon maps by the BSDF)")
         ->check(CLI::IsMember({"spec", "physical", "jensen"}))
         ->capture_default_str();
     app.add_option("--seed", how.seed, "random seed (spec: the srand seed)")
-        ->check(whole_number(std::numeric_limits<std::uint64_t>::max()))
+        ->check(photon::examples::whole_number(std::numeric_limits<std::uint64_t>::max()))
         ->capture_default_str();
     app.add_option("--max-bounce", how.max_bounce, "discard paths with more bounces")
-        ->check(whole_number(1000))
+        ->check(photon::examples::whole_number(1000))
         ->capture_default_str();
     app.add_option("--out", how.out, "output folder (made if missing; checked before tracing)")
         ->capture_default_str();
     app.add_flag("--lenient", how.lenient, "skip unknown words in the scene with a warning");
     app.add_option("--threads", how.threads, "threads to trace on (0: all cores); keyed photons do not depend on it")
-        ->check(whole_number(4096))
+        ->check(photon::examples::whole_number(4096))
         ->capture_default_str();
     app.add_option("--streams", how.streams,
                    "random streams: auto (spec on 1 thread: one srand sequence; otherwise keyed), "

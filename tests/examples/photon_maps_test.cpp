@@ -90,7 +90,8 @@ TEST_CASE("photon-maps refuses bad arguments before any work", "[photon-maps]") 
     std::ofstream(dir / "file") << "x";
     for (const std::string& args : {scenes + "/closed-sphere.txt --k 0", scenes + "/nosuch.txt",
                                    scenes + "/closed-sphere.txt --out " + (dir / "file" / "sub").string(),
-                                   scenes + "/closed-sphere.txt --global-decades 0"}) {
+                                   scenes + "/closed-sphere.txt --global-decades 0",
+                                   scenes + "/closed-sphere.txt --seed -1"}) { // -1 must not wrap to 2^64 - 1
         INFO(args);
         const auto r = run(PHOTON_MAPS, args, dir / "run");
         CHECK(r.status == 2);

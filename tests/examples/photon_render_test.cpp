@@ -153,6 +153,7 @@ TEST_CASE("photon-render: bad input exits 2, names the option or FILE:LINE:COLUM
              {good + " --caustic -5", "--caustic"},
              {good + " --global -1", "--global"},
              {good + " --k 0", "--k"},
+             {good + " --seed -1", "--seed"}, // not wrapped to 2^64 - 1
              {good + " --width 0", "--width"},
              {good + " --spp 0", "--spp"},
              {good + " --max-radius 0", "--max-radius"},
