@@ -49,26 +49,23 @@ int main(int argc, char** argv) {
     std::uint64_t reference_photons = 20'000'000;
     unsigned threads = 2;
     bool quick = false, threads_only = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--out" && i + 1 < argc) out = argv[++i];
-        else if (a == "--scene" && i + 1 < argc) scene_path = argv[++i];
-        else if (a == "--width" && i + 1 < argc) width = std::atoi(argv[++i]);
-        else if (a == "--height" && i + 1 < argc) height = std::atoi(argv[++i]);
-        else if (a == "--reference" && i + 1 < argc) reference_photons = std::strtoull(argv[++i], nullptr, 10);
-        else if (a == "--threads" && i + 1 < argc) threads = unsigned(std::atoi(argv[++i]));
-        else if (a == "--quick") quick = true;
-        else if (a == "--threads-only") threads_only = true;
-        else {
-            std::fprintf(stderr, "render-bench: unknown argument '%s'\n", a.c_str());
-            return 2;
-        }
+    // Every option checked before the work (bench::arguments: whole numbers in range, a writable
+    // folder; exit 2 with the option named).
+    bench::arguments args(argc, argv, "render-bench",
+                          "render-bench [--out DIR] [--scene FILE] [--width W] [--height H] [--reference PHOTONS] "
+                          "[--threads T] [--quick] [--threads-only]");
+    while (args.next()) {
+        if (args.is("--out")) out = args.folder();
+        else if (args.is("--scene")) scene_path = args.value();
+        else if (args.is("--width")) width = int(args.whole(2, 100'000));
+        else if (args.is("--height")) height = int(args.whole(2, 100'000));
+        else if (args.is("--reference")) reference_photons = args.whole(2, 100'000'000'000);
+        else if (args.is("--threads")) threads = unsigned(args.whole(1, 4096));
+        else if (args.is("--quick")) quick = true;
+        else if (args.is("--threads-only")) threads_only = true;
+        else args.unknown();
     }
-    if (width < 2 || height < 2 || reference_photons < 2) {
-        std::fprintf(stderr, "render-bench: --width, --height must be >= 2 and --reference >= 2\n");
-        return 2;
-    }
-    const bench::scene_t scene = bench::load_scene(scene_path);
+    const bench::scene_t scene = bench::load_scene_or_exit("render-bench", scene_path);
     const photon::camera cam = scene.view().value_or(photon::camera{});
     photon::render_options shared;
     shared.width = width;

@@ -37,15 +37,12 @@ double mse(const photon::film& a, const photon::film& b) {
 int main(int argc, char** argv) {
     int reference_iterations = 512, seeds = 3;
     std::size_t photons = 20'000;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--reference" && i + 1 < argc) reference_iterations = std::atoi(argv[++i]);
-        else if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
-        else if (a == "--photons" && i + 1 < argc) photons = std::strtoull(argv[++i], nullptr, 10);
-        else {
-            std::fprintf(stderr, "usage: sppm-bench [--reference N] [--seeds S] [--photons P]\n");
-            return 2;
-        }
+    bench::arguments args(argc, argv, "sppm-bench", "sppm-bench [--reference N] [--seeds S] [--photons P]");
+    while (args.next()) {
+        if (args.is("--reference")) reference_iterations = int(args.whole(2, 1'000'000));
+        else if (args.is("--seeds")) seeds = int(args.whole(1, 1000));
+        else if (args.is("--photons")) photons = std::size_t(args.whole(1, 100'000'000));
+        else args.unknown();
     }
     const auto scene = photon::make_scene<bench::scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/mirror-caustic.txt"));
     photon::sppm_options o;

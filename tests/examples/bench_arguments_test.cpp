@@ -86,3 +86,20 @@ TEST_CASE("photon-accuracy refuses bad options before any work", "[bench][argume
     CHECK(run(PHOTON_ACCURACY, "--help", dir).status == 0);
     fs::remove_all(dir);
 }
+
+TEST_CASE("render-bench and sppm-bench refuse bad options before any work", "[bench][arguments]") {
+    const fs::path dir = scratch("render-sppm");
+    fs::create_directories(dir);
+    check_refusals(PHOTON_RENDER_BENCH, dir,
+                   {{"--threads -1", "--threads: expected a whole number from 1 to 4096, got '-1'"},
+                    {"--width 1", "--width: expected a whole number from 2 to 100000, got '1'"},
+                    {"--reference 1e6", "--reference: expected a whole number"},
+                    {"--width", "--width: needs a value"},
+                    {"--sideways", "unknown option '--sideways'"}});
+    check_refusals(PHOTON_SPPM_BENCH, dir,
+                   {{"--seeds x", "--seeds: expected a whole number from 1 to 1000, got 'x'"},
+                    {"--photons 0", "--photons: expected a whole number from 1 to 100000000, got '0'"},
+                    {"--reference", "--reference: needs a value"},
+                    {"--bogus", "unknown option '--bogus'"}});
+    fs::remove_all(dir);
+}
