@@ -30,4 +30,7 @@ endif()
 if(PHOTON_WITH_EMBREE)
   photon_add_test(test_mesh_embree test_embree.cpp LIBS photon::embree CGAL::CGAL)
   target_compile_definitions(test_mesh_embree PRIVATE PHOTON_CGAL_MESHES_DIR="${photon_cgal_meshes}")
+  if(PHOTON_SANITIZE) # the same CGAL Epic_converter false positive as test_mesh's, above
+    target_compile_options(test_mesh_embree PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endif()
