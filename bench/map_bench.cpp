@@ -21,11 +21,14 @@
 #include <nanoflann.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <numbers>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace {
@@ -55,16 +58,23 @@ settings parse(int argc, char** argv) {
             if (i + 1 >= argc) usage(2);
             return argv[++i];
         };
+        // A whole decimal number in [1, most], or the usage and exit 2 (no atoi: "3x" is not 3).
+        const auto whole = [](const std::string& text, std::uint64_t most) -> std::uint64_t {
+            std::uint64_t v = 0;
+            const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+            if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || ec != std::errc{} ||
+                ptr != text.data() + text.size() || v < 1 || v > most)
+                usage(2);
+            return v;
+        };
         if (a == "--repeats") {
-            s.repeats = std::atoi(value().c_str());
-            if (s.repeats < 1) usage(2);
+            s.repeats = int(whole(value(), 1000));
         } else if (a == "--sizes") {
             s.sizes.clear();
             std::string list = value();
             for (std::size_t at = 0; at < list.size();) {
                 const std::size_t comma = std::min(list.find(',', at), list.size());
-                const std::size_t n = std::strtoull(list.substr(at, comma - at).c_str(), nullptr, 10);
-                if (n == 0) usage(2);
+                const std::size_t n = std::size_t(whole(list.substr(at, comma - at), 100'000'000));
                 s.sizes.push_back(n);
                 at = comma + 1;
             }
