@@ -18,6 +18,7 @@
 #include <photon/trace/jensen.hpp>
 
 #include "arguments.hpp"
+#include "png.hpp"
 
 #include "false_colour.hpp"
 
@@ -76,16 +77,6 @@ pixel_hits first_hits(const scene_type& scene, const photon::camera& view) {
         }
     }
     return out;
-}
-
-std::string png_bytes(const photon::raster& image) {
-    std::string bytes;
-    const auto append = [](void* context, void* data, int size) {
-        static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
-    };
-    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(), image.width * 3))
-        throw std::runtime_error("cannot encode a PNG picture");
-    return bytes;
 }
 
 /// The irradiance picture of one map, in false colour; prints its figures.
@@ -192,8 +183,8 @@ int main(int argc, char** argv) {
                         "nothing is deposited there; drawn hatched gray\n", dull);
 
         photon::output_files files;
-        files.write(dir / "caustic-irradiance.png", png_bytes(picture("caustic", caustic, hits, view, how, how.caustic_top, how.caustic_decades)));
-        files.write(dir / "global-irradiance.png", png_bytes(picture("global", global, hits, view, how, how.global_top, how.global_decades)));
+        files.write(dir / "caustic-irradiance.png", photon::examples::png_bytes(picture("caustic", caustic, hits, view, how, how.caustic_top, how.caustic_decades)));
+        files.write(dir / "global-irradiance.png", photon::examples::png_bytes(picture("global", global, hits, view, how, how.global_top, how.global_decades)));
         files.commit();
         std::printf("wrote %s/{caustic,global}-irradiance.png\n", how.out.c_str());
         return 0;

@@ -20,6 +20,7 @@
 #include <photon/io/exr_image.hpp>
 
 #include "arguments.hpp"
+#include "png.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
@@ -67,16 +68,6 @@ struct settings {
 struct bad_argument : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
-
-std::string png_bytes(const photon::raster& image) {
-    std::string bytes;
-    const auto append = [](void* context, void* data, int size) {
-        static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
-    };
-    if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(), image.width * 3))
-        throw std::runtime_error("cannot encode a PNG picture");
-    return bytes;
-}
 
 /// Refuses an output path that cannot be written, by writing and removing a probe beside it.
 void check_writable(const std::filesystem::path& target, const char* option) {
@@ -239,7 +230,7 @@ int main(int argc, char** argv) {
 #else
             files.write(hdr_path, photon::pfm_bytes(image));
 #endif
-            files.write(png_path, png_bytes(photon::tone_map(image, stops_used)));
+            files.write(png_path, photon::examples::png_bytes(photon::tone_map(image, stops_used)));
             files.commit(); // temporaries renamed into place: a reader sees the old image or the new one
         };
         if (how.method == "sppm") {
@@ -336,7 +327,7 @@ int main(int argc, char** argv) {
 #else
         files.write(hdr_path, photon::pfm_bytes(image));
 #endif
-        files.write(png_path, png_bytes(photon::tone_map(image, stops)));
+        files.write(png_path, photon::examples::png_bytes(photon::tone_map(image, stops)));
         files.commit();
         const photon::dvec3 mean = film.mean();
         std::printf("wrote    %s (linear radiance, W sr^-1 m^-2; mean %.6g %.6g %.6g) and %s (exposure %+.3g stops%s, "

@@ -16,6 +16,7 @@
 #include <photon/trace/jensen.hpp>
 
 #include "arguments.hpp"
+#include "png.hpp"
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
 #endif
@@ -59,16 +60,6 @@ using scene_grammar = photon::mesh_scene_grammar; // the reader knows `mesh` blo
 using scene_type = photon::scene<photon::sphere, photon::plane>;
 using scene_grammar = photon::core_scene_grammar;
 #endif
-
-// Encodes `image` as PNG into `out`. stb_image_write keeps no state between calls: one picture a
-// thread at a time is safe.
-void png_bytes(const photon::raster& image, photon::output_piece& out) {
-    const auto append = [](void* context, void* data, int size) {
-        static_cast<photon::output_piece*>(context)->append({static_cast<const char*>(data), std::size_t(size)});
-    };
-    if (!stbi_write_png_to_func(append, &out, image.width, image.height, 3, image.rgb.data(), image.width * 3))
-        throw std::runtime_error("cannot encode a PNG picture");
-}
 
 void print_stats(const photon::pass_stats& s, double seconds) {
     const char* kind = s.kind == photon::photon_kind::caustic ? "caustic" : "global";
@@ -153,7 +144,7 @@ int run(const scene_type& scene, const settings& how) {
             if (with_global) image.add_all(global.photons, by_surface);
             if (with_caustic && with_global) image.add_all(caustic.photons, gold);
             else if (with_caustic) image.add_all(caustic.photons, by_surface);
-            png_bytes(image.render(), piece);
+            photon::examples::append_png(image.render(), piece);
         });
         plan.add_file(dir / (name + ".png"), {id});
     };
@@ -225,9 +216,7 @@ int run_jensen(const scene_type& scene, const settings& how) {
         photon::photon_picture picture(view);
         for (const auto& d : maps[k].deposits)
             picture.add(d.position, d.surface < colours.size() ? colours[d.surface] : photon::dvec3(1.0));
-        photon::output_piece png;
-        png_bytes(picture.render(), png);
-        files.write(dir / (std::string(names[k]) + ".png"), std::string(png.view()));
+        files.write(dir / (std::string(names[k]) + ".png"), photon::examples::png_bytes(picture.render()));
     }
     files.commit();
     std::printf("wrote %s/{caustic,global}-map.txt and .png\n", how.out.c_str());
