@@ -20,6 +20,8 @@
 #include <photon/scene/sphere.hpp>
 #include <photon/stats/distributions.hpp>
 
+#include "support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -27,43 +29,12 @@
 #include <string>
 
 using namespace photon;
-using scene_t = scene<sphere, plane>;
+using photon_test::closed_sphere;
+using photon_test::diffuse_material;
+using photon_test::normal_quantile;
+using scene_t = photon_test::scene_t;
 
 namespace {
-
-material diffuse_material(std::string name, dvec3 rho) {
-    material m;
-    m.name = std::move(name);
-    m.diffuse = rho;
-    m.specular = dvec3(0.0);
-    return m;
-}
-
-/// Radius-1 sphere about the origin, albedo rho, a light of power phi at its centre, and a camera
-/// inside looking through the image plane z = 0 (every pixel sees the sphere).
-scene_t closed_sphere(double rho, double phi) {
-    scene_t s;
-    s.add(sphere{{0, 0, 0}, 1.0}, s.add_material(diffuse_material("wall", dvec3(rho))), "room", "sphere");
-    s.add_light({"lamp", {0, 0, 0}, dvec3(phi)});
-    camera c;
-    c.width = 16;
-    c.height = 12;
-    c.world_width = 0.4;
-    c.world_height = 0.3;
-    c.viewpoint = {0.1, 0.1, 0.5};
-    s.set_camera(c);
-    return s;
-}
-
-/// The z beyond which a standard normal lies with probability `two_sided` (both tails), by bisection.
-double normal_quantile(double two_sided) {
-    double lo = 0.0, hi = 40.0;
-    for (int i = 0; i < 200; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (2.0 * stats::normal_survival(mid) > two_sided ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-}
 
 constexpr double family_alpha = 1e-3;
 
@@ -73,7 +44,7 @@ TEST_CASE("light tracing: the closed sphere within the run's own standard error,
           "[render][light-trace][closed-form]") {
     for (const double rho : {0.25, 0.5, 0.8}) {
         const double phi = 3.0;
-        const scene_t s = closed_sphere(rho, phi);
+        const scene_t s = closed_sphere(rho, phi, 16, 12);
         const double expected = rho * phi / (4.0 * std::numbers::pi * std::numbers::pi * (1.0 - rho));
         double previous_error = 0.0;
         for (const std::uint64_t photons : {100'000u, 400'000u}) {
@@ -190,7 +161,7 @@ TEST_CASE("light tracing: the same image bits for 1, 2 and 3 threads", "[render]
 }
 
 TEST_CASE("light tracing: the coverage mask leaves out what the glass ball covers", "[render][light-trace]") {
-    const scene_t sphere_room = closed_sphere(0.5, 1.0);
+    const scene_t sphere_room = closed_sphere(0.5, 1.0, 16, 12);
     const auto all = light_trace_coverage(sphere_room, *sphere_room.view(), render_options{});
     CHECK(std::count(all.begin(), all.end(), 1) == std::ptrdiff_t(all.size()));
 

@@ -12,6 +12,7 @@
 #include <photon/stats/distributions.hpp>
 
 #include "knn_bounds.hpp"
+#include "support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -21,39 +22,13 @@
 #include <string>
 
 using namespace photon;
-using scene_t = scene<sphere, plane>;
-
-namespace {
-
-material diffuse_material(std::string name, dvec3 rho) {
-    material m;
-    m.name = std::move(name);
-    m.diffuse = rho;
-    m.specular = dvec3(0.0);
-    return m;
-}
-
-/// Radius-1 sphere about the origin, albedo rho, a light of power phi at its centre, and a camera
-/// inside looking through the image plane z = 0 (its whole film sees the sphere).
-scene_t closed_sphere(double rho, double phi) {
-    scene_t s;
-    s.add(sphere{{0, 0, 0}, 1.0}, s.add_material(diffuse_material("wall", dvec3(rho))), "room", "sphere");
-    s.add_light({"lamp", {0, 0, 0}, dvec3(phi)});
-    camera c;
-    c.width = 32;
-    c.height = 24;
-    c.world_width = 0.4;
-    c.world_height = 0.3;
-    c.viewpoint = {0.1, 0.1, 0.5};
-    s.set_camera(c);
-    return s;
-}
-
-} // namespace
+using photon_test::closed_sphere;
+using photon_test::diffuse_material;
+using scene_t = photon_test::scene_t;
 
 TEST_CASE("closed sphere: the direct term alone is rho Phi / (4 pi^2 R^2) at every pixel", "[render][closed-form]") {
     for (const double rho : {0.25, 0.5, 0.8}) {
-        const scene_t s = closed_sphere(rho, 3.0);
+        const scene_t s = closed_sphere(rho, 3.0, 32, 24);
         photon_map_options o;
         o.caustics = o.indirect = false;
         const render_options shared;
@@ -104,7 +79,7 @@ TEST_CASE("closed sphere: every pixel within the estimate's exact law about the 
         for (const std::size_t n : {std::size_t(10'000), std::size_t(40'000)})
             for (const int gather : {0, 8}) {
                 const std::size_t k = n == 10'000 ? 100 : 200;
-                const scene_t s = closed_sphere(rho, phi);
+                const scene_t s = closed_sphere(rho, phi, 32, 24);
                 photon_map_options o;
                 o.global_photons = n;
                 o.caustic_photons = 0;
@@ -140,7 +115,7 @@ TEST_CASE("closed sphere: every pixel within the estimate's exact law about the 
 TEST_CASE("closed sphere: the bound rejects a preview that reads the direct photons twice", "[render][closed-form]") {
     const double rho = 0.25, phi = 2.0;
     const std::size_t n = 10'000, k = 100;
-    const scene_t s = closed_sphere(rho, phi);
+    const scene_t s = closed_sphere(rho, phi, 32, 24);
     photon_map_options o;
     o.global_photons = n;
     o.caustic_photons = 0;

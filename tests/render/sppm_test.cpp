@@ -12,6 +12,8 @@
 #include <photon/scene/sphere.hpp>
 #include <photon/stats/distributions.hpp>
 
+#include "support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -19,41 +21,9 @@
 #include <string>
 
 using namespace photon;
-using scene_t = scene<sphere, plane>;
-
-namespace {
-
-/// Radius-1 sphere about the origin, albedo rho, a light of power phi at its centre, a 16 x 12
-/// camera inside (its whole film sees the sphere).
-scene_t closed_sphere(double rho, double phi) {
-    scene_t s;
-    material m;
-    m.name = "wall";
-    m.diffuse = dvec3(rho);
-    m.specular = dvec3(0.0);
-    s.add(sphere{{0, 0, 0}, 1.0}, s.add_material(m), "room", "sphere");
-    s.add_light({"lamp", {0, 0, 0}, dvec3(phi)});
-    camera c;
-    c.width = 16;
-    c.height = 12;
-    c.world_width = 0.4;
-    c.world_height = 0.3;
-    c.viewpoint = {0.1, 0.1, 0.5};
-    s.set_camera(c);
-    return s;
-}
-
-/// The upper 1 - q quantile of the standard normal, by bisection on its survival function.
-double normal_upper(double q) {
-    double lo = 0.0, hi = 40.0;
-    for (int i = 0; i < 200; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (stats::normal_survival(mid) > q ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-}
-
-} // namespace
+using photon_test::closed_sphere;
+using photon_test::normal_quantile;
+using scene_t = photon_test::scene_t;
 
 // The law with alpha = 1 (r fixed, N' = N + M, tau = the sum of the Phi's). On the pure Lambert
 // sphere every BSDF sample has weight rho / P_d = 1, so every photon hit carries Phi and each splat
@@ -72,7 +42,7 @@ double normal_upper(double q) {
 // area, direct light counted twice by splatting bounce 0 (+L rho / ... = 100% at rho = 0.5).
 TEST_CASE("closed sphere: SPPM with a fixed radius within the estimate's exact law about L", "[render][sppm][closed-form]") {
     const double rho = 0.5, phi = 3.0;
-    const scene_t s = closed_sphere(rho, phi);
+    const scene_t s = closed_sphere(rho, phi, 16, 12);
     sppm_options o;
     o.iterations = 4;
     o.photons_per_iteration = 100'000;
@@ -91,7 +61,7 @@ TEST_CASE("closed sphere: SPPM with a fixed radius within the estimate's exact l
     const double var_x = a * (1.0 - a) * ek + a * a * vk;
     const double n = double(o.iterations) * double(o.photons_per_iteration);
     const double sd = rho * phi / std::numbers::pi * std::sqrt(n * var_x) / (n * std::numbers::pi * a * 4.0);
-    const double z = normal_upper(1e-3 / (2.0 * double(img.size())));
+    const double z = normal_quantile(1e-3 / double(img.size()));
     INFO("L " << l << ", sd " << sd << " (" << sd / l * 100 << "%), z " << z);
     REQUIRE(z * sd < 0.06 * l); // the test's power: a 6% error is rejected
     double worst = 0.0;
@@ -114,7 +84,7 @@ TEST_CASE("closed sphere: SPPM with a fixed radius within the estimate's exact l
 // the r'^2 / r^2 factor overestimates by (r_0 / r)^2, here > 2).
 TEST_CASE("closed sphere: the progressive radius (alpha 2/3) shrinks and the film mean stays on L", "[render][sppm][closed-form]") {
     const double rho = 0.5, phi = 3.0;
-    const scene_t s = closed_sphere(rho, phi);
+    const scene_t s = closed_sphere(rho, phi, 16, 12);
     sppm_options o;
     o.photons_per_iteration = 20'000;
     o.initial_radius = 0.3;
