@@ -3,7 +3,9 @@
 //   sees L = rho Phi / (4 pi^2 R^2 (1 - rho)); with alpha = 1 (the radius kept) the estimate's
 //   exact law is known (below), and every pixel must lie in its interval;
 // - the same image bits for 1, 2, 3 threads and batch sizes 7, 1000, 4096 (cornell-glass: glass,
-//   caustics, specular camera paths), and a different seed gives a different image.
+//   caustics, specular camera paths), and a different seed gives a different image;
+// - the caustic seen in the mirror (scenes/mirror-caustic-zoom.txt): the spread of a pixel region
+//   across seeds falls with iterations and its mean meets a long run's from another seed.
 #include <photon/render/sppm.hpp>
 #include <photon/scene/build.hpp>
 #include <photon/scene/parser.hpp>
@@ -19,6 +21,8 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 using namespace photon;
 using photon_test::closed_sphere;
@@ -136,4 +140,72 @@ TEST_CASE("cornell-glass: SPPM gives the same bits for 1, 2, 3 threads and any b
             CHECK(run(t, b, 3) == one);
         }
     CHECK_FALSE(run(2, 1000, 4) == one); // the comparison can fail: another seed differs
+}
+
+// The caustic seen in the mirror (scenes/mirror-caustic-zoom.txt: mirror-caustic framed on the
+// mirror ball, 64 x 48): the region of photon_test::mirror_caustic_region, the pixels whose five
+// rays all reflect onto the floor within 0.8 of the point under the glass ball (the caustic's oval
+// is ~0.65 in half-width, plus r0 = 0.15). No unbiased method here sees it (light tracing cannot
+// connect through a mirror; the photon map reads its caustic map only at a camera ray's first
+// diffuse hit), so the reference is a long SPPM run from a seed of its own. The region's mean over
+// S = 20 seeds, taken as normal (a mean over 39 pixels and thousands of splats):
+// 1. the spread across seeds falls: seeds 1..20 after 1 iteration against seeds 21..40 after 64
+//    (independent of them): s_1^2 / s_64^2 > the F(19, 19) upper 1e-3 quantile (4.47), one-sided
+//    level 1e-3. Rejects an estimator whose noise does not fall with iterations (sppm-bench: the
+//    region's sd falls ~3x from 1 to 64 iterations, slower than 1 / sqrt(I): its photon noise is
+//    that of I^-2/3).
+// 2. the mean meets the reference (seed 1000, 256 iterations): |mean_64 - ref| / (s_64 sqrt(1 / S
+//    + 1)) < the two-sided 1e-3 quantile of Student's t(19) (3.88). The reference's variance is
+//    taken as a 64-iteration run's (an upper bound: it falls with iterations), so the level is at
+//    most 1e-3. Family-wise 2e-3 (Bonferroni). It asserts that the region's radius bias at 64
+//    iterations is inside that bound (sppm-bench measures it: under 1% of the value past 23
+//    iterations, docs/rendering.md); it rejects a region value that depends on the iteration count
+//    or on the seed by more than the bound, checked to be under 20% of the reference (a tau update
+//    without r'^2 / r^2 would be (r_0 / r_64)^2 ~ 3.6 times too bright).
+TEST_CASE("mirror-caustic: the caustic seen in the mirror converges across seeds to a long run", "[render][sppm][convergence]") {
+    const auto s = make_scene<scene_t>(read_scene_file(std::string(PHOTON_SCENES_DIR) + "/mirror-caustic-zoom.txt"));
+    sppm_options o;
+    o.photons_per_iteration = 5'000;
+    o.initial_radius = 0.15;
+    render_options shared;
+    shared.width = 64;
+    shared.height = 48;
+    shared.threads = 2;
+    const std::vector<std::size_t> region =
+        photon_test::mirror_caustic_region(s, film_camera(*s.view(), shared), {-0.6, -1.4, -3.0}, 0.8);
+    REQUIRE(region.size() >= 20);
+    const auto region_mean = [&](std::uint64_t seed, int iterations) {
+        render_options sh = shared;
+        sh.seed = seed;
+        sppm_renderer r(s, *s.view(), o, sh);
+        for (int i = 0; i < iterations; ++i) r.iterate();
+        const film f = r.image();
+        double sum = 0.0;
+        for (const std::size_t p : region) sum += mean(f.pixels()[p]);
+        return sum / double(region.size());
+    };
+    constexpr int seeds = 20;
+    const auto mean_sd = [&](std::uint64_t first_seed, int iterations) {
+        double m = 0.0, v = 0.0;
+        std::vector<double> x;
+        for (int k = 0; k < seeds; ++k) x.push_back(region_mean(first_seed + std::uint64_t(k), iterations));
+        for (const double y : x) m += y / seeds;
+        for (const double y : x) v += (y - m) * (y - m) / (seeds - 1);
+        return std::pair{m, std::sqrt(v)};
+    };
+    const double dof = seeds - 1;
+    const double f_crit = photon_test::upper_quantile([&](double f) { return photon_test::f_survival(f, dof, dof); }, 1e-3);
+    const double t_crit = photon_test::upper_quantile([&](double t) { return photon_test::t_two_sided(t, dof); }, 1e-3);
+    const auto [m1, s1] = mean_sd(1, 1);
+    const auto [m64, s64] = mean_sd(21, 64);
+    const double ref = region_mean(1000, 256);
+    const double bound = t_crit * s64 * std::sqrt(1.0 / seeds + 1.0);
+    INFO("region " << region.size() << " pixels, 5000 photons an iteration, r0 0.15; seeds 1..20 at 1 iteration: mean " << m1
+                   << ", sd " << s1 << "; seeds 21..40 at 64: mean " << m64 << ", sd " << s64 << "; reference (seed 1000, 256) "
+                   << ref);
+    INFO("F = " << (s1 * s1) / (s64 * s64) << " > " << f_crit << "; |gap| " << std::fabs(m64 - ref) << " < bound " << bound
+                << " (t " << t_crit << ", " << 100.0 * bound / ref << "% of the reference)");
+    CHECK((s1 * s1) / (s64 * s64) > f_crit);
+    CHECK(std::fabs(m64 - ref) < bound);
+    CHECK(bound < 0.2 * ref); // the power: a 20% error is rejected
 }
