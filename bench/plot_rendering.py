@@ -5,7 +5,8 @@
     /usr/bin/python3 bench/plot_rendering.py render-results docs/images/rendering-error-time.png
 
 Error (RMSE with the reference's own noise taken out, and relMSE) against wall time, log-log,
-one line per method and setting swept, on the covered pixels of the caustic scene. Needs
+one line per method and setting swept (the photon map, light tracing, SPPM), on the covered pixels
+of the caustic scene. Needs
 matplotlib (Debian: python3-matplotlib). Not run in CI.
 """
 import csv
@@ -26,6 +27,7 @@ def series(data):
     """(label, [rows]) for each line of the study, in the order render-bench writes them."""
     pm = [r for r in data if r["method"] == "photon-map"]
     lt = [r for r in data if r["method"] == "light-trace"]
+    sppm = [r for r in data if r["method"] == "sppm"]
     gather = [r for r in pm if r["gather"] == "16" and r["photons"] != "100000"]
     preview = [r for r in pm if r["gather"] == "0"]
     k_sweep = [r for r in pm if r["photons"] == "100000" and r["gather"] == "16"]
@@ -37,6 +39,7 @@ def series(data):
         ("photon map, 1e5 photons, k 25..400", k_sweep, "^--", "k"),
         ("photon map, 1e5 photons, k 100, gather rays 4..64", g_sweep, "v--", "gather"),
         ("light tracing, photons 3e4..3e6", lt, "D-", "photons"),
+        ("SPPM, 2e4 photons an iteration, r0 0.15, iterations 4..1024 (one run)", sppm, "P-", "iterations"),
     ]
 
 

@@ -1,10 +1,11 @@
 // render-bench: the rendering trade measured (docs/rendering.md, "Error against time").
 // 1. A long light-traced reference of the caustic scene (scenes/cornell-glass.txt unless --scene),
 //    its own seed, and its coverage mask (the pixels whose camera rays first meet a diffuse surface).
-// 2. The photon-map method at several photon counts, k and gather rays, and light tracing at
-//    several photon counts, each timed (wall and CPU seconds) and compared with the reference on
-//    the covered pixels: RMSE, relMSE (rendering-notes) and the RMSE with the reference's own
-//    noise taken out (render/image_error.hpp).
+// 2. The photon-map method at several photon counts, k and gather rays, light tracing at several
+//    photon counts, and SPPM (one run read at 4, 16, ..., 1024 iterations, its time cumulative:
+//    a progressive image after I iterations is there once they are done), each timed (wall and CPU
+//    seconds) and compared with the reference on the covered pixels: RMSE, relMSE (rendering-notes)
+//    and the RMSE with the reference's own noise taken out (render/image_error.hpp).
 // 3. The render stage on 1 and 2 threads (photon map, maps built once; light tracing), interleaved
 //    runs, median of 3: the speed-up and the CPU time.
 // Writes DIR/study.csv and DIR/threads.csv (for bench/plot_rendering.py) and prints the tables.
@@ -16,6 +17,7 @@
 #include <photon/render/image_error.hpp>
 #include <photon/render/light_tracer.hpp>
 #include <photon/render/photon_map_renderer.hpp>
+#include <photon/render/sppm.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +35,7 @@ struct run_row {
     std::size_t k;
     int gather;
     int spp;
+    int iterations; // SPPM's; 0 for the others
     double seconds, cpu;
     photon::image_error error;
 };
@@ -131,7 +134,7 @@ int main(int argc, char** argv) {
                 const photon::render_maps maps = photon::build_render_maps(scene, o, run_shared);
                 image = photon::photon_map_renderer(scene, maps, o).render(cam, run_shared);
             });
-            rows.push_back({"photon-map", c.photons, c.k, c.gather, c.spp, s, cpu_now() - cpu0, compare(image)});
+            rows.push_back({"photon-map", c.photons, c.k, c.gather, c.spp, 0, s, cpu_now() - cpu0, compare(image)});
         }
         std::vector<std::uint64_t> lt_counts = {30'000, 100'000, 300'000, 1'000'000, 3'000'000};
         if (quick) lt_counts.resize(2);
@@ -139,18 +142,36 @@ int main(int argc, char** argv) {
             photon::light_trace_result r;
             const double cpu0 = cpu_now();
             const double s = bench::seconds([&] { r = photon::light_trace(scene, cam, run_shared, {.photons = n}); });
-            rows.push_back({"light-trace", n, 0, 0, 0, s, cpu_now() - cpu0, compare(r.image)});
+            rows.push_back({"light-trace", n, 0, 0, 0, 0, s, cpu_now() - cpu0, compare(r.image)});
+        }
+        {
+            // SPPM: 2e4 photons an iteration, r0 = 0.15 (the scale of sppm-bench's mirror-caustic: the same room).
+            photon::sppm_options so;
+            so.photons_per_iteration = 20'000;
+            so.initial_radius = 0.15;
+            photon::sppm_renderer sppm(scene, cam, so, run_shared);
+            double s = 0.0, cpu = 0.0;
+            std::vector<int> targets = {4, 16, 64, 256, 1024};
+            if (quick) targets.resize(2);
+            for (const int target : targets) {
+                const double cpu0 = cpu_now();
+                s += bench::seconds([&] {
+                    while (sppm.iterations_done() < target) sppm.iterate();
+                });
+                cpu += cpu_now() - cpu0;
+                rows.push_back({"sppm", so.photons_per_iteration, 0, 0, 0, target, s, cpu, compare(sppm.image())});
+            }
         }
         std::ofstream csv(out + "/study.csv");
-        csv << "method,photons,k,gather,spp,seconds,cpu_seconds,rmse,rel_mse,corrected_rmse\n";
-        std::printf("\n%-12s %9s %5s %6s %4s %9s %9s %11s %11s %11s\n", "method", "photons", "k", "gather", "spp", "wall s",
+        csv << "method,photons,k,gather,spp,iterations,seconds,cpu_seconds,rmse,rel_mse,corrected_rmse\n";
+        std::printf("\n%-12s %9s %5s %6s %4s %5s %9s %9s %11s %11s %11s\n", "method", "photons", "k", "gather", "spp", "iter", "wall s",
                     "CPU s", "RMSE", "relMSE", "RMSE-noise");
         for (const run_row& r : rows) {
             const double corrected = std::sqrt(std::max(0.0, r.error.noise_corrected_mse));
-            std::printf("%-12s %9llu %5zu %6d %4d %9.2f %9.2f %11.4g %11.4g %11.4g\n", r.method.c_str(),
-                        static_cast<unsigned long long>(r.photons), r.k, r.gather, r.spp, r.seconds, r.cpu, r.error.rmse,
+            std::printf("%-12s %9llu %5zu %6d %4d %5d %9.2f %9.2f %11.4g %11.4g %11.4g\n", r.method.c_str(),
+                        static_cast<unsigned long long>(r.photons), r.k, r.gather, r.spp, r.iterations, r.seconds, r.cpu, r.error.rmse,
                         r.error.rel_mse, corrected);
-            csv << r.method << ',' << r.photons << ',' << r.k << ',' << r.gather << ',' << r.spp << ',' << r.seconds << ','
+            csv << r.method << ',' << r.photons << ',' << r.k << ',' << r.gather << ',' << r.spp << ',' << r.iterations << ',' << r.seconds << ','
                 << r.cpu << ',' << r.error.rmse << ',' << r.error.rel_mse << ',' << corrected << '\n';
         }
 
