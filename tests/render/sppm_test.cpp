@@ -158,8 +158,8 @@ TEST_CASE("cornell-glass: SPPM gives the same bits for 1, 2, 3 threads and any b
 //    + 1)) < the two-sided 1e-3 quantile of Student's t(19) (3.88). The reference's variance is
 //    taken as a 64-iteration run's (an upper bound: it falls with iterations), so the level is at
 //    most 1e-3. Family-wise 2e-3 (Bonferroni). It asserts that the region's radius bias at 64
-//    iterations is inside that bound (sppm-bench measures it: under 1% of the value past 23
-//    iterations, docs/rendering.md); it rejects a region value that depends on the iteration count
+//    iterations is inside that bound (sppm-bench measures it: within 1.1% of the value from
+//    23 iterations on, docs/rendering.md); it rejects a region value that depends on the iteration count
 //    or on the seed by more than the bound, checked to be under 20% of the reference (a tau update
 //    without r'^2 / r^2 would be (r_0 / r_64)^2 ~ 3.6 times too bright).
 TEST_CASE("mirror-caustic: the caustic seen in the mirror converges across seeds to a long run", "[render][sppm][convergence]") {
