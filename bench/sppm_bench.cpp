@@ -19,20 +19,23 @@
 //
 // 1. the closed diffuse sphere (analytic L, a uniform density: no bias, no camera-side noise): the
 //    RMSE against L over --seeds independent seeds: the variance law alone;
-// 2. mirror-caustic, 96 x 72: two references of --reference iterations (seeds 1000 and 1001,
-//    independent of the runs' 1..S); their half squared difference estimates the variance of
-//    their mean, vref. At each checkpoint I, over the S runs: E = mean (x - ref)^2 (what the last
+// 2. mirror-caustic, 96 x 72, r0 0.15: two references of --reference iterations (seeds 1000 and 1001,
+//    independent of the runs' 1..S); a quarter of their mean squared difference estimates the
+//    variance of their mean, vref. At each checkpoint I, over the S runs: E = mean (x - ref)^2 (what the last
 //    session fitted), V = the mean across-seed variance (unbiased), D = mean (m - ref)^2 - V / S -
 //    vref (the squared bias relative to the reference's, b_I - b_R: the reference shares SPPM's
 //    bias), and E - vref = V + D. Slopes of their square roots by least squares on log-log, with a
 //    jackknife standard error over the seeds (the checkpoints of one run are correlated: the OLS
 //    residual error would understate it). The reference's own randomness is not in that error.
-// 3. the caustic seen in the mirror ball (photon_test::mirror_caustic_region): the region's mean per
-//    seed, across-seed sd and the mean's standard error, against the references; the gap's
-//    predicted shape g(I) - g(R), g = the region's mean (1 / I) sum_i r_i^2;
+//    Then V split as a / I (camera side) + b var(I) (photons), and the first measurement's
+//    region (5 pixels, centre rays) on these runs;
+// 3. the caustic seen in the mirror ball (photon_test::mirror_caustic_region) on
+//    scenes/mirror-caustic-zoom.txt (the same room framed on the ball), 64 x 48, its own runs and
+//    references: the region's mean, across-seed sd and the mean's standard error, against the
+//    references; the gap's predicted shape g(I) - g(R), g = the region's mean (1 / I) sum_i r_i^2;
 // 4. threads: the same render on 1 and 2 threads, interleaved, and the image bits compared.
 // Usage: sppm-bench [--reference N] [--iterations N] [--seeds S] [--photons P]
-//        (defaults 2048, 256, 8, 20000). About 6000 iterations in all: ~2-3 CPU minutes.
+//        (defaults 2048, 256, 8, 20000). About 14,000 iterations in all: ~4 CPU minutes.
 #include "../tests/render/support.hpp"
 #include "bench_support.hpp"
 

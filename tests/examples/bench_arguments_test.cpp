@@ -97,7 +97,7 @@ TEST_CASE("render-bench and sppm-bench refuse bad options before any work", "[be
                     {"--width", "--width: needs a value"},
                     {"--sideways", "unknown option '--sideways'"}});
     check_refusals(PHOTON_SPPM_BENCH, dir,
-                   {{"--seeds x", "--seeds: expected a whole number from 1 to 1000, got 'x'"},
+                   {{"--seeds x", "--seeds: expected a whole number from 3 to 1000, got 'x'"}, // 3: the jackknife
                     {"--photons 0", "--photons: expected a whole number from 1 to 100000000, got '0'"},
                     {"--reference", "--reference: needs a value"},
                     {"--bogus", "unknown option '--bogus'"}});
