@@ -16,7 +16,9 @@
 #include <photon/trace/jensen.hpp>
 
 #include "arguments.hpp"
+#include "phase_times.hpp"
 #include "png.hpp"
+#include "warm_heap.hpp"
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
 #endif
@@ -51,6 +53,7 @@ struct settings {
     std::string streams = "auto";
     std::string format = "txt";
     bool progress = true;
+    bool timings = false;
 };
 
 #ifdef PHOTON_SHOOT_WITH_MESH
@@ -79,7 +82,7 @@ void print_stats(const photon::pass_stats& s, double seconds) {
 }
 
 template <class Bundle>
-int run(const scene_type& scene, const settings& how) {
+int run(const scene_type& scene, const settings& how, photon::examples::phase_log& phases) {
     using clock = std::chrono::steady_clock;
     const photon::stream_mode streams = how.streams == "keyed"        ? photon::stream_mode::keyed
                                         : how.streams == "sequential" ? photon::stream_mode::sequential
@@ -108,16 +111,19 @@ int run(const scene_type& scene, const settings& how) {
                         ? " (not the assignment's single srand sequence: --threads 1 gives that)"
                         : "");
     }
+    phases.mark("tracer set-up");
 
     auto start = clock::now();
     const auto caustic = tracer.shoot_caustic(how.caustic);
     const double caustic_seconds = std::chrono::duration<double>(clock::now() - start).count();
     bar.finish();
+    phases.mark("caustic pass");
     print_stats(caustic.stats, caustic_seconds);
     start = clock::now();
     const auto global = tracer.shoot_global(how.global);
     const double global_seconds = std::chrono::duration<double>(clock::now() - start).count();
     bar.finish();
+    phases.mark("global pass");
     print_stats(global.stats, global_seconds);
 
     // Photon files and pictures, made in parallel (output_plan: each job into its own buffer,
@@ -159,8 +165,13 @@ int run(const scene_type& scene, const settings& how) {
                                            (tracer.streams() == photon::stream_mode::keyed ? "keyed" : "sequential") +
                                            " streams, max bounce " + std::to_string(how.max_bounce)}});
     photon::output_files files;
-    plan.run(files, output_threads);
+    phases.mark("output: plan");
+    plan.make(output_threads);
+    phases.mark("output: pieces");
+    plan.write(files, output_threads);
+    phases.mark("output: file writes");
     files.commit();
+    phases.mark("output: commit");
     const double write_seconds = std::chrono::duration<double>(clock::now() - start).count();
     const char* written = how.format == "txt" ? ".txt" : how.format == "ply" ? ".ply" : ".txt, .ply";
     std::printf("wrote %s/{caustic,global,photons}%s and .png in %.2f s on %u thread%s\n", how.out.c_str(), written,
@@ -227,6 +238,7 @@ int run_jensen(const scene_type& scene, const settings& how) {
 
 
 int main(int argc, char** argv) {
+    photon::examples::phase_log phases;
     settings how;
     CLI::App app{"Shoots caustic and global photons through a scene (the photon pass of the "
                  "photon-mapping assignment) and writes photon files and pictures."};
@@ -263,6 +275,8 @@ int main(int argc, char** argv) {
                    "direction, surface) or both")
         ->check(CLI::IsMember({"txt", "ply", "both"}))
         ->capture_default_str();
+    app.add_flag("--timings", how.timings,
+                 "print each phase's wall-clock and processor time at the end (docs/performance.md)");
     app.add_flag("--no-progress", [&how](std::int64_t) { how.progress = false; },
                  "no progress bar (it is shown on a terminal only, after a second)");
     try {
@@ -277,6 +291,14 @@ int main(int argc, char** argv) {
         return 2;
     }
     const auto made = photon::missing_folders(how.out); // removed again if the run fails
+    phases.mark("start-up, arguments");
+    // The run's big buffers, per photon: its storage (~72 bytes), a pass's records (64), and
+    // room for its text line (75) and PLY record (52).
+    const std::size_t bytes_each =
+        72 + 64 + (how.format != "ply" ? photon::max_position_line : 0) + (how.format != "txt" ? photon::ply_record_size : 0);
+    photon::examples::warm_heap((how.caustic + how.global) * bytes_each,
+                                how.threads == 0 ? photon::hardware_threads() : how.threads);
+    phases.mark("warm heap");
 
     // Jensen's paths end by Russian roulette: the spec's 5-bounce cut would drop power.
     if (how.policy == "jensen" && app.count("--max-bounce") == 0) how.max_bounce = 50;
@@ -284,14 +306,18 @@ int main(int argc, char** argv) {
         const auto description = photon::read_scene_file<scene_grammar>(how.scene, {.lenient = how.lenient});
         for (const auto& w : description.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         const auto scene = photon::make_scene<scene_type>(description);
+        phases.mark("scene read");
 #ifdef PHOTON_SHOOT_WITH_MESH
         for (const auto& w : photon::mesh_warnings(scene)) std::fprintf(stderr, "%s\n", w.c_str());
 #endif
         if (scene.lights().empty())
             throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: there is nothing to shoot");
         if (how.policy == "jensen") return run_jensen(scene, how);
-        return how.policy == "spec" ? run<photon::spec_bundle>(scene, how)
-                                    : run<photon::physical_bundle>(scene, how);
+        const int status = how.policy == "spec" ? run<photon::spec_bundle>(scene, how, phases)
+                                                : run<photon::physical_bundle>(scene, how, phases);
+        phases.mark("free photons, output buffers");
+        if (how.timings) phases.print(stdout);
+        return status;
     } catch (const photon::parse_error& e) {
         std::fprintf(stderr, "photon-shoot: %s\n", e.what());
         photon::remove_empty_folders(made);

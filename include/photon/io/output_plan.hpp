@@ -89,17 +89,30 @@ public:
     /// (0: all); `files.commit()` then puts them in place. The first failure of any job or write
     /// is rethrown after every thread has stopped (the temporaries go with `files`).
     void run(output_files& files, unsigned threads) {
-        std::deque<output_piece> pieces(jobs_.size()); // one buffer a job: no two threads share one
+        make(threads);
+        write(files, threads);
+    }
+
+    /// The first half of `run`: makes every piece, on `threads` threads (0: all).
+    void make(unsigned threads) {
+        pieces_ = std::deque<output_piece>(jobs_.size()); // one buffer a job: no two threads share one
         parallel_for(jobs_.size(), threads, 1, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t k = begin; k < end; ++k) jobs_[k](pieces[k]);
+            for (std::size_t k = begin; k < end; ++k) jobs_[k](pieces_[k]);
         });
+    }
+
+    /// The second half of `run`: writes every file's temporary into `files` from the pieces
+    /// `make` made, on `threads` threads (0: all), then frees the pieces.
+    void write(output_files& files, unsigned threads) {
+        if (pieces_.size() != jobs_.size()) throw std::logic_error("output_plan: write before make");
         std::vector<output_files::contents> contents;
         for (const auto& f : files_) {
             output_files::contents c{f.target, {}};
-            for (const piece_id p : f.pieces) c.pieces.push_back(pieces[p].view());
+            for (const piece_id p : f.pieces) c.pieces.push_back(pieces_[p].view());
             contents.push_back(std::move(c));
         }
         files.write_all(contents, threads);
+        pieces_.clear();
     }
 
 private:
@@ -109,6 +122,7 @@ private:
     };
     std::vector<job> jobs_;
     std::vector<file> files_;
+    std::deque<output_piece> pieces_; // what `make` made, until `write` has written it
 };
 
 } // namespace photon
