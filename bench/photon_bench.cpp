@@ -1,5 +1,5 @@
 // photon-bench: every speed comparison of docs/performance.md, side by side in one run, as ratios.
-//   photon-bench [--scene scenes/airball.txt] [--repeats 5] [--photons 250000] [--tmp DIR]
+//   photon-bench [--scene scenes/airball.txt] [--repeats 5] [--photons 250000] [--tmp DIR] [--only TABLE]
 // Every option is checked before any work (exit 2 on a bad one, with the option named).
 // Each line: the fastest and the median of the repeats, "spread" = (slowest - fastest) / median, and
 // "cpu" = the median processor time of all threads (std::clock). Rates and ratios use the fastest
@@ -37,6 +37,7 @@ struct settings {
     int repeats = 5;
     std::size_t photons = 250'000;
     std::string tmp = "/tmp/photon-bench";
+    int only = 0; ///< one table (1 to 5), or 0: all
 };
 
 /// The options, each checked before any work (exit 2 on a bad one).
@@ -44,12 +45,13 @@ settings parse(int argc, char** argv) {
     settings s;
     for (bench::arguments args(argc, argv, "photon-bench",
                                "photon-bench [--scene FILE] [--repeats 1..1000] "
-                               "[--photons 1..100000000] [--tmp DIR]");
+                               "[--photons 1..100000000] [--tmp DIR] [--only 1..5]");
          args.next();) {
         if (args.is("--scene")) s.scene = args.value();
         else if (args.is("--repeats")) s.repeats = int(args.whole(1, 1000));
         else if (args.is("--photons")) s.photons = std::size_t(args.whole(1, 100'000'000));
         else if (args.is("--tmp")) s.tmp = args.folder();
+        else if (args.is("--only")) s.only = int(args.whole(1, 5));
         else args.unknown();
     }
     return s;
@@ -402,11 +404,15 @@ int main(int argc, char** argv) {
                 how.scene.c_str(), how.photons, how.photons, how.repeats, all);
     std::printf("%-44s %11s %11s %7s %11s  %-16s %s\n", "", "fastest", "median", "spread", "cpu", "rate",
                 "ratio (of the fastest runs)");
-    shoot_table(c);
-    spec_run_table(c, closest_hit_table(c));
-    file_table(c);
+    const auto wanted = [&](int table) { return how.only == 0 || how.only == table; };
+    if (wanted(1)) shoot_table(c);
+    if (wanted(2) || wanted(3)) {
+        const auto rays = closest_hit_table(c);
+        if (wanted(3)) spec_run_table(c, rays);
+    }
+    if (wanted(4)) file_table(c);
     rule();
-    ply_table(scene, how, dir, all);
+    if (wanted(5)) ply_table(scene, how, dir, all);
     rule();
     return 0;
 }

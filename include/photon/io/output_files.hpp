@@ -7,11 +7,17 @@
 /// removes every temporary, so a failed run leaves no half-written output file behind. A target
 /// that is a folder or anything but a regular file is refused before anything moves.
 /// `write_all` writes several temporaries at once on several threads (each file on one thread,
-/// its pieces end to end): the bytes of every file are those of writing its pieces in order.
+/// its pieces end to end): the bytes of every file are those of writing its pieces in order. A
+/// piece is either bytes made before or a maker called while its file is written, into a buffer
+/// the writing thread reuses (for bytes cheaper to make again for each file than to keep: binary
+/// records, whose fresh buffers would cost more in page faults than the packing does).
 #include <photon/core/parallel.hpp>
 
 #include <algorithm>
+#include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -31,10 +37,21 @@ public:
     output_files& operator=(const output_files&) = delete;
     ~output_files() { discard(); }
 
+    /// Writes a piece's bytes at its argument (room for `piece::most` bytes); returns their end.
+    using maker = std::function<char*(char*)>;
+
+    /// A piece of a file: `bytes`, or, if `make` is set, what `make` writes (at most `most` bytes).
+    struct piece {
+        std::string_view bytes{}; ///< the bytes (when `make` is empty)
+        std::size_t most = 0;     ///< `make`: the most bytes it writes
+        maker make{};             ///< makes the bytes while the file is written (called once a file)
+        [[nodiscard]] std::size_t size_hint() const noexcept { return make ? most : bytes.size(); }
+    };
+
     /// One file to write: its target and its bytes, as pieces written end to end.
     struct contents {
-        std::filesystem::path target;            ///< where the file goes on commit
-        std::vector<std::string_view> pieces;    ///< its bytes, in order
+        std::filesystem::path target; ///< where the file goes on commit
+        std::vector<piece> pieces;    ///< its bytes, in order
     };
 
     /// Writes `bytes` to a temporary file for `target`. Throws `std::runtime_error` on failure.
@@ -44,7 +61,9 @@ public:
 
     /// Writes `pieces` end to end to a temporary file for `target`.
     void write(const std::filesystem::path& target, std::span<const std::string_view> pieces) {
-        write_temporary(add_pending(target), pieces);
+        std::vector<piece> all;
+        for (const auto bytes : pieces) all.push_back({.bytes = bytes});
+        write_temporary(add_pending(target), all);
     }
 
     /// Writes every file of `files` to its temporary, on up to `threads` threads (0: all), the
@@ -57,7 +76,7 @@ public:
         std::vector<std::size_t> bytes(files.size(), 0);
         for (std::size_t i = 0; i < files.size(); ++i) {
             order[i] = i;
-            for (const auto& p : files[i].pieces) bytes[i] += p.size();
+            for (const auto& p : files[i].pieces) bytes[i] += p.size_hint();
         }
         // Largest first: on two threads the big file runs beside all the small ones.
         std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
@@ -126,11 +145,22 @@ private:
         return temporary;
     }
 
-    static void write_temporary(const std::filesystem::path& temporary, std::span<const std::string_view> pieces) {
+    static void write_temporary(const std::filesystem::path& temporary, std::span<const piece> pieces) {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) throw std::runtime_error("cannot write " + temporary.string());
-        for (const auto& piece : pieces)
-            if (!piece.empty()) out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+        std::unique_ptr<char[]> buffer; // the made pieces', reused: its pages are faulted in once
+        std::size_t capacity = 0;
+        for (const auto& p : pieces) {
+            std::string_view bytes = p.bytes;
+            if (p.make) {
+                if (p.most > capacity) {
+                    buffer = std::make_unique_for_overwrite<char[]>(p.most);
+                    capacity = p.most;
+                }
+                bytes = std::string_view(buffer.get(), static_cast<std::size_t>(p.make(buffer.get()) - buffer.get()));
+            }
+            if (!bytes.empty()) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        }
         out.close();
         if (!out) throw std::runtime_error("cannot write " + temporary.string());
     }

@@ -8,7 +8,9 @@
 /// writes every file to its temporary through `output_files::write_all`, the largest first; the
 /// caller commits. Which thread makes which piece is left to chance, but every piece is made by
 /// one job into its own buffer and each file is its pieces in order, so the bytes do not depend
-/// on the number of threads.
+/// on the number of threads. A streamed piece (`add_streamed_piece`) is not made by `make` but
+/// while each file that holds it is written, into that writer's reused buffer
+/// (`output_files::piece`): for bytes cheaper to make again than to keep.
 #include <photon/core/parallel.hpp>
 #include <photon/io/output_files.hpp>
 
@@ -71,6 +73,15 @@ public:
         return jobs_.size() - 1;
     }
 
+    /// Adds a piece made while each file that holds it is written: `make(out)` writes at most
+    /// `most` bytes at `out` and returns their end, the same bytes every call, from any thread.
+    piece_id add_streamed_piece(std::size_t most, output_files::maker make) {
+        jobs_.push_back({});
+        streamed_.resize(jobs_.size());
+        streamed_.back() = {.bytes = {}, .most = most, .make = std::move(make)};
+        return jobs_.size() - 1;
+    }
+
     /// Adds a file: `pieces` end to end.
     void add_file(std::filesystem::path target, std::vector<piece_id> pieces) {
         for (const piece_id p : pieces)
@@ -97,7 +108,8 @@ public:
     void make(unsigned threads) {
         pieces_ = std::deque<output_piece>(jobs_.size()); // one buffer a job: no two threads share one
         parallel_for(jobs_.size(), threads, 1, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t k = begin; k < end; ++k) jobs_[k](pieces_[k]);
+            for (std::size_t k = begin; k < end; ++k)
+                if (jobs_[k]) jobs_[k](pieces_[k]); // a streamed piece has no job: it is made at writing
         });
     }
 
@@ -108,7 +120,10 @@ public:
         std::vector<output_files::contents> contents;
         for (const auto& f : files_) {
             output_files::contents c{f.target, {}};
-            for (const piece_id p : f.pieces) c.pieces.push_back(pieces_[p].view());
+            for (const piece_id p : f.pieces) {
+                if (p < streamed_.size() && streamed_[p].make) c.pieces.push_back(streamed_[p]);
+                else c.pieces.push_back({.bytes = pieces_[p].view()});
+            }
             contents.push_back(std::move(c));
         }
         files.write_all(contents, threads);
@@ -123,6 +138,7 @@ private:
     std::vector<job> jobs_;
     std::vector<file> files_;
     std::deque<output_piece> pieces_; // what `make` made, until `write` has written it
+    std::vector<output_files::piece> streamed_; // by piece id: the streamed pieces' makers
 };
 
 } // namespace photon

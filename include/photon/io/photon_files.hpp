@@ -3,8 +3,12 @@
 /// `add_photon_files`: the three photon files of a run, DIR/caustic, DIR/global and DIR/photons
 /// (caustic photons, global photons, both: caustic first), as text (`.txt`, the spec's `x y z`
 /// lines, photon_file.hpp), binary PLY (`.ply`, ply.hpp) or both, added to an `output_plan` as
-/// jobs of `photon_file_chunk` photons each, so they are formatted in parallel; photons.txt and
-/// photons.ply reuse the caustic and global pieces (each photon is formatted once a format).
+/// jobs of `photon_file_chunk` photons each, so they are formatted in parallel; photons.txt
+/// reuses the caustic and global text pieces (each line is formatted once). The PLY records are
+/// streamed pieces (output_plan.hpp): packed again for each file as it is written, into a buffer
+/// of ~0.85 MB the writer reuses, since packing a record (~5 ns) costs less than keeping 52 MB of
+/// records in fresh pages (a page fault each 4 KiB) and copying them to the kernel from memory
+/// rather than from the cache.
 /// photon-shoot and photon-bench both write their files through it.
 #include <photon/io/output_plan.hpp>
 #include <photon/io/photon_file.hpp>
@@ -46,6 +50,19 @@ std::vector<output_plan::piece_id> add_chunks(output_plan& plan, const Photons& 
     return ids;
 }
 
+/// Adds a streamed piece for each chunk of `photons`, made by `Format` as in `add_chunks`.
+template <class Photons, class Format>
+std::vector<output_plan::piece_id> add_streamed_chunks(output_plan& plan, const Photons& photons,
+                                                       std::size_t bytes_each, Format format) {
+    std::vector<output_plan::piece_id> ids;
+    for (std::size_t begin = 0; begin < photons.size(); begin += photon_file_chunk) {
+        const std::size_t end = std::min(photons.size(), begin + photon_file_chunk);
+        ids.push_back(plan.add_streamed_piece(
+            (end - begin) * bytes_each, [&photons, begin, end, format](char* out) { return format(photons, begin, end, out); }));
+    }
+    return ids;
+}
+
 } // namespace detail
 
 /// Adds DIR/{caustic,global,photons}.txt and/or .ply to `plan`. `caustic` and `global` (anything
@@ -77,8 +94,8 @@ void add_photon_files(output_plan& plan, const std::filesystem::path& dir, const
             comments.push_back(kind);
             return plan.add_piece([text = ply_header(count, comments)](output_piece& piece) { piece.append(text); });
         };
-        const ids c = detail::add_chunks(plan, caustic, ply_record_size, records);
-        const ids g = detail::add_chunks(plan, global, ply_record_size, records);
+        const ids c = detail::add_streamed_chunks(plan, caustic, ply_record_size, records);
+        const ids g = detail::add_streamed_chunks(plan, global, ply_record_size, records);
         plan.add_file(dir / "caustic.ply", both({header(caustic.size(), "caustic photons")}, c));
         plan.add_file(dir / "global.ply", both({header(global.size(), "global photons")}, g));
         plan.add_file(dir / "photons.ply",
