@@ -15,3 +15,17 @@ if(TARGET photon-shoot)
   target_compile_definitions(test_io_shoot PRIVATE PHOTON_SHOOT="$<TARGET_FILE:photon-shoot>")
   add_dependencies(test_io_shoot photon-shoot)
 endif()
+
+# PLY files read back by a second reader that is not ours, Python's plyfile (tests/io/plyfile_check.py):
+# header, types and every value against the text files, and corrupted files refused. It runs
+# wherever photon-shoot is built; without plyfile (scripts/install-deps puts it in build/venv) it
+# fails with a message saying so: never skipped silently.
+if(TARGET photon-shoot)
+  set(PHOTON_PLYFILE_PYTHON "${PROJECT_SOURCE_DIR}/build/venv/bin/python3" CACHE FILEPATH
+      "A Python with plyfile and numpy, for the test io.plyfile (scripts/install-deps makes build/venv)")
+  add_test(NAME io.plyfile
+           COMMAND sh -c "[ -x \"$0\" ] || { echo \"io.plyfile: no Python at $0 (PHOTON_PLYFILE_PYTHON): run scripts/install-deps, which makes build/venv with plyfile\" >&2; exit 1; }; exec \"$0\" \"$@\""
+                   ${PHOTON_PLYFILE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plyfile_check.py $<TARGET_FILE:photon-shoot>
+                   ${PHOTON_SCENES_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plyfile-check)
+  set_tests_properties(io.plyfile PROPERTIES TIMEOUT 300)
+endif()
