@@ -29,7 +29,7 @@ inline void warm_heap(std::size_t bytes, unsigned threads) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc's largest: bigger blocks are still mapped alone
     mallopt(M_TRIM_THRESHOLD, 1 << 30);  // keep what is freed (up to 1 GiB) for the next buffer
     // Blocks below the mapping threshold, so they come from the heap and go back to it.
-    constexpr std::size_t block = std::size_t(16) << 20;
+    constexpr std::size_t block = std::size_t(4) << 20; // small enough for the threads to share evenly
     std::vector<void*> blocks;
     for (std::size_t got = 0; got < bytes; got += block) {
         void* const b = std::malloc(block);

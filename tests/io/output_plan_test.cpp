@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -59,7 +60,9 @@ photon::contiguous_storage photons(std::size_t n, double shift) {
 
 TEST_CASE("output_plan: each file is its pieces in order, on any number of threads", "[io][plan]") {
     // Piece k is k+1 copies of a letter, then its index: sizes from 1 byte to ~2 KB, so threads
-    // finish pieces in a different order from the one the files list them in.
+    // finish pieces in a different order from the one the files list them in. Every third piece
+    // is streamed (made while each of its files is written, into the writer's reused buffer):
+    // its maker must run once for each file that holds it, the made pieces never.
     constexpr std::size_t n = 300;
     const auto piece_text = [](std::size_t k) {
         std::string text(k * 7 % 2000 + 1, char('a' + k % 26));
@@ -76,19 +79,28 @@ TEST_CASE("output_plan: each file is its pieces in order, on any number of threa
         fresh_dir("order");
         photon::output_plan plan;
         std::vector<photon::output_plan::piece_id> all, odd_reversed;
+        std::vector<std::atomic<int>> calls(n);
         for (std::size_t k = 0; k < n; ++k)
-            all.push_back(plan.add_piece([&piece_text, k](photon::output_piece& p) {
-                const std::string text = piece_text(k);
-                // Half the pieces through reserve/grow, half through append.
-                if (k % 2 == 0) {
-                    char* out = p.reserve(text.size() + 100);
-                    std::copy(text.begin(), text.end(), out);
-                    p.grow(text.size());
-                } else {
-                    p.append(text.substr(0, 1));
-                    p.append(text.substr(1));
-                }
-            }));
+            if (k % 3 == 2)
+                all.push_back(plan.add_streamed_piece(piece_text(k).size() + 3, [&piece_text, &calls, k](char* out) {
+                    ++calls[k];
+                    const std::string text = piece_text(k);
+                    return std::copy(text.begin(), text.end(), out);
+                }));
+            else
+                all.push_back(plan.add_piece([&piece_text, &calls, k](photon::output_piece& p) {
+                    ++calls[k];
+                    const std::string text = piece_text(k);
+                    // Half the pieces through reserve/grow, half through append.
+                    if (k % 2 == 0) {
+                        char* out = p.reserve(text.size() + 100);
+                        std::copy(text.begin(), text.end(), out);
+                        p.grow(text.size());
+                    } else {
+                        p.append(text.substr(0, 1));
+                        p.append(text.substr(1));
+                    }
+                }));
         for (std::size_t k = n; k-- > 0;)
             if (k % 2 == 1) odd_reversed.push_back(all[k]);
         plan.add_file(dir / "all.txt", all);
@@ -102,6 +114,10 @@ TEST_CASE("output_plan: each file is its pieces in order, on any number of threa
         CHECK(read_bytes(dir / "odd.txt") == expected_odd_reversed);
         CHECK(std::filesystem::file_size(dir / "empty.txt") == 0);
         CHECK(entries(dir) == 3);
+        for (std::size_t k = 0; k < n; ++k) {
+            INFO("piece " << k);
+            CHECK(calls[k] == (k % 3 == 2 ? (k % 2 == 1 ? 2 : 1) : 1)); // streamed: once a file
+        }
     }
     std::filesystem::remove_all(dir);
 }
@@ -130,6 +146,20 @@ TEST_CASE("output_plan: a failing job or write leaves no file and no temporary",
             plan.add_file(dir / "no-such-folder" / "h", {id}); // its temporary cannot be created
             photon::output_files files;
             CHECK_THROWS_WITH(plan.run(files, threads), Catch::Contains("cannot write"));
+        }
+        CHECK(entries(dir) == 0);
+        {
+            photon::output_plan plan;
+            const auto id = plan.add_piece([](photon::output_piece& p) { p.append("made"); });
+            for (int k = 0; k < 8; ++k) {
+                const auto streamed = plan.add_streamed_piece(4, [k](char* out) -> char* {
+                    if (k == 5) throw std::runtime_error("streamed piece 5 fails");
+                    return std::copy_n("made", 4, out);
+                });
+                plan.add_file(dir / numbered("s", k), {id, streamed});
+            }
+            photon::output_files files;
+            CHECK_THROWS_WITH(plan.run(files, threads), "streamed piece 5 fails");
         }
         CHECK(entries(dir) == 0);
     }
