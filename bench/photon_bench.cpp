@@ -127,11 +127,12 @@ void ply_table(const bench::scene_t& scene, const settings& how, const std::file
     row("text (.txt), 1 thread", text_1, rate(text_1, text_mb), "1 (reference)");
     row("binary PLY (.ply), 1 thread", ply_1, rate(ply_1, ply_mb),
         fmt("%.2fx faster than text (target >= 3)", text_1.best() / ply_1.best()) +
-            fmt(", cpu %.2fx", text_1.cpu / ply_1.cpu));
+            fmt(", medians %.2fx", text_1.median() / ply_1.median()) + fmt(", cpu %.2fx", text_1.cpu / ply_1.cpu));
     row(("text (.txt), " + threads).c_str(), text_n, rate(text_n, text_mb),
         fmt("%.2fx faster than 1 thread", text_1.best() / text_n.best()));
     row(("binary PLY (.ply), " + threads).c_str(), ply_n, rate(ply_n, ply_mb),
         fmt("%.2fx faster than text, ", text_n.best() / ply_n.best()) +
+            fmt("medians %.2fx, ", text_n.median() / ply_n.median()) + fmt("cpu %.2fx, ", text_n.cpu / ply_n.cpu) +
             fmt("%.2fx than 1 thread", ply_1.best() / ply_n.best()));
 }
 
