@@ -34,31 +34,22 @@ struct photon_file_options {
 
 namespace detail {
 
-/// Adds a formatting job for each chunk of `photons`; `Format(photons, begin, end, out)` writes
-/// at most `bytes_each` bytes a photon.
+/// Adds a piece for each chunk of `photons`; `Format(photons, begin, end, out)` writes at most
+/// `bytes_each` bytes a photon. `streamed`: made while each file is written (output_plan.hpp),
+/// else by a formatting job, once.
 template <class Photons, class Format>
-std::vector<output_plan::piece_id> add_chunks(output_plan& plan, const Photons& photons,
-                                              std::size_t bytes_each, Format format) {
+std::vector<output_plan::piece_id> add_chunks(output_plan& plan, const Photons& photons, std::size_t bytes_each,
+                                              Format format, bool streamed) {
     std::vector<output_plan::piece_id> ids;
     for (std::size_t begin = 0; begin < photons.size(); begin += photon_file_chunk) {
         const std::size_t end = std::min(photons.size(), begin + photon_file_chunk);
-        ids.push_back(plan.add_piece([&photons, begin, end, bytes_each, format](output_piece& piece) {
-            char* const out = piece.reserve((end - begin) * bytes_each);
-            piece.grow(static_cast<std::size_t>(format(photons, begin, end, out) - out));
-        }));
-    }
-    return ids;
-}
-
-/// Adds a streamed piece for each chunk of `photons`, made by `Format` as in `add_chunks`.
-template <class Photons, class Format>
-std::vector<output_plan::piece_id> add_streamed_chunks(output_plan& plan, const Photons& photons,
-                                                       std::size_t bytes_each, Format format) {
-    std::vector<output_plan::piece_id> ids;
-    for (std::size_t begin = 0; begin < photons.size(); begin += photon_file_chunk) {
-        const std::size_t end = std::min(photons.size(), begin + photon_file_chunk);
-        ids.push_back(plan.add_streamed_piece(
-            (end - begin) * bytes_each, [&photons, begin, end, format](char* out) { return format(photons, begin, end, out); }));
+        const auto make = [&photons, begin, end, format](char* out) { return format(photons, begin, end, out); };
+        const std::size_t most = (end - begin) * bytes_each;
+        ids.push_back(streamed ? plan.add_streamed_piece(most, make)
+                               : plan.add_piece([make, most](output_piece& piece) {
+                                     char* const out = piece.reserve(most);
+                                     piece.grow(static_cast<std::size_t>(make(out) - out));
+                                 }));
     }
     return ids;
 }
@@ -79,8 +70,8 @@ void add_photon_files(output_plan& plan, const std::filesystem::path& dir, const
         const auto lines = [](const Photons& p, std::size_t b, std::size_t e, char* out) {
             return format_position_lines(p, b, e, out);
         };
-        const ids c = detail::add_chunks(plan, caustic, max_position_line, lines);
-        const ids g = detail::add_chunks(plan, global, max_position_line, lines);
+        const ids c = detail::add_chunks(plan, caustic, max_position_line, lines, false);
+        const ids g = detail::add_chunks(plan, global, max_position_line, lines, false);
         plan.add_file(dir / "caustic.txt", c);
         plan.add_file(dir / "global.txt", g);
         plan.add_file(dir / "photons.txt", both(c, g));
@@ -94,8 +85,8 @@ void add_photon_files(output_plan& plan, const std::filesystem::path& dir, const
             comments.push_back(kind);
             return plan.add_piece([text = ply_header(count, comments)](output_piece& piece) { piece.append(text); });
         };
-        const ids c = detail::add_streamed_chunks(plan, caustic, ply_record_size, records);
-        const ids g = detail::add_streamed_chunks(plan, global, ply_record_size, records);
+        const ids c = detail::add_chunks(plan, caustic, ply_record_size, records, true);
+        const ids g = detail::add_chunks(plan, global, ply_record_size, records, true);
         plan.add_file(dir / "caustic.ply", both({header(caustic.size(), "caustic photons")}, c));
         plan.add_file(dir / "global.ply", both({header(global.size(), "global photons")}, g));
         plan.add_file(dir / "photons.ply",
