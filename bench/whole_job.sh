@@ -10,7 +10,10 @@
 # time on 1 thread and on 2, the main thread's share, and the critical path it bounds
 # (max(main thread, the others): what the phase takes on 2 idle cores at best, whatever the load),
 # "outside main" being the process's wall-clock minus its phases' (start-up, exit); and the
-# speed-up those bound: (sum of 1-thread processor times) / (sum of 2-thread critical paths).
+# speed-up those bound: (sum of 1-thread processor times) / (sum of 2-thread critical paths), and
+# the same from the 2-thread runs alone (their processor time over their critical path), which a
+# change of load between the runs does not move. On a loaded machine the main thread takes more
+# chunks when the other is waiting for a core, so the critical paths read high there.
 set -euo pipefail
 bin=${1:?usage: whole_job.sh PHOTON_SHOOT [REPEATS] [SCENE] [-- ARGS]}
 repeats=${2:-9}
@@ -62,9 +65,12 @@ awk -F'|' '
       w1 = med(w, k1); c1 = med(c, k1); w2 = med(w, k2); c2 = med(c, k2); m2 = med(m, k2)
       crit = m2 > c2 - m2 ? m2 : c2 - m2
       if (name[p] ~ /^outside/) { crit = w2 < c2 ? w2 : c2; if (crit < 0) crit = 0; c1 = c1 > w1 ? w1 : c1 }
-      s1 += c1; s2 += crit; sw1 += w1; sw2 += w2
+      s1 += c1; s2 += crit; sc2 += c2; sw1 += w1; sw2 += w2
       printf "%-32s %9.1f %9.1f | %9.1f %9.1f %9.1f %9.1f\n", name[p], 1e3 * w1, 1e3 * c1, 1e3 * w2, 1e3 * c2, 1e3 * m2, 1e3 * crit
     }
-    printf "%-32s %9.1f %9.1f | %9.1f %9s %9s %9.1f\n", "sum", 1e3 * sw1, 1e3 * s1, 1e3 * sw2, "", "", 1e3 * s2
-    printf "bound from the phases: (sum of 1-thread cpu) / (sum of 2-thread critical paths) = %.2fx\n", s1 / s2
+    printf "%-32s %9.1f %9.1f | %9.1f %9.1f %9s %9.1f\n", "sum", 1e3 * sw1, 1e3 * s1, 1e3 * sw2, 1e3 * sc2, "", 1e3 * s2
+    if (s2 > 0) {
+      printf "bound from the phases: (sum of 1-thread cpu) / (sum of 2-thread critical paths) = %.2fx\n", s1 / s2
+      printf "parallelism of the 2-thread runs alone: (their cpu) / (their critical paths) = %.2fx\n", sc2 / s2
+    }
   }' "$tmp/phases"
