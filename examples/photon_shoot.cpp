@@ -292,13 +292,6 @@ int main(int argc, char** argv) {
     }
     const auto made = photon::missing_folders(how.out); // removed again if the run fails
     phases.mark("start-up, arguments");
-    // The run's big buffers, per photon: its storage (~72 bytes), a pass's records (64), and
-    // room for its text line (75) and PLY record (52).
-    const std::size_t bytes_each =
-        72 + 64 + (how.format != "ply" ? photon::max_position_line : 0) + (how.format != "txt" ? photon::ply_record_size : 0);
-    photon::examples::warm_heap((how.caustic + how.global) * bytes_each,
-                                how.threads == 0 ? photon::hardware_threads() : how.threads);
-    phases.mark("warm heap");
 
     // Jensen's paths end by Russian roulette: the spec's 5-bounce cut would drop power.
     if (how.policy == "jensen" && app.count("--max-bounce") == 0) how.max_bounce = 50;
@@ -313,9 +306,16 @@ int main(int argc, char** argv) {
         if (scene.lights().empty())
             throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: there is nothing to shoot");
         if (how.policy == "jensen") return run_jensen(scene, how);
+        // The run's big buffers, per photon: its storage (~72 bytes), a pass's records and the
+        // batch's copy of them (64 over both passes), room for its text line (75); the PLY records
+        // are packed as they are written (photon_files.hpp) and need none.
+        const std::size_t bytes_each = 72 + 64 + (how.format != "ply" ? photon::max_position_line : 0);
+        photon::examples::warm_heap((how.caustic + how.global) * bytes_each,
+                                    how.threads == 0 ? photon::hardware_threads() : how.threads);
+        phases.mark("warm heap");
         const int status = how.policy == "spec" ? run<photon::spec_bundle>(scene, how, phases)
                                                 : run<photon::physical_bundle>(scene, how, phases);
-        phases.mark("free photons, output buffers");
+        phases.mark("free photons");
         if (how.timings) phases.print(stdout);
         return status;
     } catch (const photon::parse_error& e) {

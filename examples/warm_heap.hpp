@@ -6,15 +6,17 @@
 // batches and passes, and every buffer of more than 128 KiB is unmapped when freed, so the next
 // pass faults its pages in again. Here glibc's malloc is told to keep one arena (every thread's
 // buffers from the same warmed pages), never to give freed memory back to the system and to
-// serve blocks up to 32 MiB from the heap; then the bytes the run will need are allocated once,
-// marked for transparent huge pages (2 MiB: one fault instead of 512) and touched on the run's
-// threads, and freed again, so the run's own allocations find them in place.
+// serve blocks up to 32 MiB from the heap; then the bytes the run will need are allocated in
+// 4 MiB blocks, faulted in on the run's threads (MADV_POPULATE_WRITE: one call a block instead of
+// a trap a page) and freed again, so the run's own allocations find them in place. (Transparent
+// huge pages were tried: a run spent 280 ms compacting memory for them.)
 #include <photon/core/parallel.hpp>
 
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -25,6 +27,11 @@ namespace photon::examples {
 /// Prepares `bytes` bytes of heap on `threads` threads (see the file comment). Only a hint: if
 /// any step is refused (another allocator, an older kernel) the run is the same, only slower.
 inline void warm_heap(std::size_t bytes, unsigned threads) {
+    // Never more than a quarter of the memory, nor past the 1 GiB kept: a hint must not be what
+    // runs a large job out of memory.
+    const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGESIZE);
+    const std::size_t memory = pages > 0 && page_size > 0 ? std::size_t(pages) * std::size_t(page_size) : 0;
+    bytes = std::min({bytes, memory / 4, std::size_t(1) << 30});
     mallopt(M_ARENA_MAX, 1);
     mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc's largest: bigger blocks are still mapped alone
     mallopt(M_TRIM_THRESHOLD, 1 << 30);  // keep what is freed (up to 1 GiB) for the next buffer
