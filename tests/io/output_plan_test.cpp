@@ -165,6 +165,12 @@ TEST_CASE("output_plan: a failing job or write leaves no file and no temporary",
     }
     photon::output_plan plan;
     CHECK_THROWS_AS(plan.add_file(dir / "x", {0}), std::invalid_argument); // no piece 0 yet
+    plan.add_file(dir / "y", {plan.add_piece([](photon::output_piece& p) { p.append("y"); })});
+    {
+        photon::output_files files;
+        CHECK_THROWS_AS(plan.write(files, 1), std::logic_error); // the pieces are not made yet
+    }
+    CHECK(entries(dir) == 0);
     std::filesystem::remove_all(dir);
 }
 
