@@ -3,8 +3,12 @@
 /// `add_photon_files`: the three photon files of a run, DIR/caustic, DIR/global and DIR/photons
 /// (caustic photons, global photons, both: caustic first), as text (`.txt`, the spec's `x y z`
 /// lines, photon_file.hpp), binary PLY (`.ply`, ply.hpp) or both, added to an `output_plan` as
-/// jobs of `photon_file_chunk` photons each, so they are formatted in parallel; photons.txt and
-/// photons.ply reuse the caustic and global pieces (each photon is formatted once a format).
+/// jobs of `photon_file_chunk` photons each, so they are formatted in parallel; photons.txt
+/// reuses the caustic and global text pieces (each line is formatted once). The PLY records are
+/// streamed pieces (output_plan.hpp): packed again for each file as it is written, into a buffer
+/// of ~0.85 MB the writer reuses, since packing a record (~5 ns) costs less than keeping 52 MB of
+/// records in fresh pages (a page fault each 4 KiB) and copying them to the kernel from memory
+/// rather than from the cache.
 /// photon-shoot and photon-bench both write their files through it.
 #include <photon/io/output_plan.hpp>
 #include <photon/io/photon_file.hpp>
@@ -30,18 +34,22 @@ struct photon_file_options {
 
 namespace detail {
 
-/// Adds a formatting job for each chunk of `photons`; `Format(photons, begin, end, out)` writes
-/// at most `bytes_each` bytes a photon.
+/// Adds a piece for each chunk of `photons`; `Format(photons, begin, end, out)` writes at most
+/// `bytes_each` bytes a photon. `streamed`: made while each file is written (output_plan.hpp),
+/// else by a formatting job, once.
 template <class Photons, class Format>
-std::vector<output_plan::piece_id> add_chunks(output_plan& plan, const Photons& photons,
-                                              std::size_t bytes_each, Format format) {
+std::vector<output_plan::piece_id> add_chunks(output_plan& plan, const Photons& photons, std::size_t bytes_each,
+                                              Format format, bool streamed) {
     std::vector<output_plan::piece_id> ids;
     for (std::size_t begin = 0; begin < photons.size(); begin += photon_file_chunk) {
         const std::size_t end = std::min(photons.size(), begin + photon_file_chunk);
-        ids.push_back(plan.add_piece([&photons, begin, end, bytes_each, format](output_piece& piece) {
-            char* const out = piece.reserve((end - begin) * bytes_each);
-            piece.grow(static_cast<std::size_t>(format(photons, begin, end, out) - out));
-        }));
+        const auto make = [&photons, begin, end, format](char* out) { return format(photons, begin, end, out); };
+        const std::size_t most = (end - begin) * bytes_each;
+        ids.push_back(streamed ? plan.add_streamed_piece(most, make)
+                               : plan.add_piece([make, most](output_piece& piece) {
+                                     char* const out = piece.reserve(most);
+                                     piece.grow(static_cast<std::size_t>(make(out) - out));
+                                 }));
     }
     return ids;
 }
@@ -62,8 +70,8 @@ void add_photon_files(output_plan& plan, const std::filesystem::path& dir, const
         const auto lines = [](const Photons& p, std::size_t b, std::size_t e, char* out) {
             return format_position_lines(p, b, e, out);
         };
-        const ids c = detail::add_chunks(plan, caustic, max_position_line, lines);
-        const ids g = detail::add_chunks(plan, global, max_position_line, lines);
+        const ids c = detail::add_chunks(plan, caustic, max_position_line, lines, false);
+        const ids g = detail::add_chunks(plan, global, max_position_line, lines, false);
         plan.add_file(dir / "caustic.txt", c);
         plan.add_file(dir / "global.txt", g);
         plan.add_file(dir / "photons.txt", both(c, g));
@@ -77,8 +85,8 @@ void add_photon_files(output_plan& plan, const std::filesystem::path& dir, const
             comments.push_back(kind);
             return plan.add_piece([text = ply_header(count, comments)](output_piece& piece) { piece.append(text); });
         };
-        const ids c = detail::add_chunks(plan, caustic, ply_record_size, records);
-        const ids g = detail::add_chunks(plan, global, ply_record_size, records);
+        const ids c = detail::add_chunks(plan, caustic, ply_record_size, records, true);
+        const ids g = detail::add_chunks(plan, global, ply_record_size, records, true);
         plan.add_file(dir / "caustic.ply", both({header(caustic.size(), "caustic photons")}, c));
         plan.add_file(dir / "global.ply", both({header(global.size(), "global photons")}, g));
         plan.add_file(dir / "photons.ply",
