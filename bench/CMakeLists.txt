@@ -88,3 +88,9 @@ target_compile_definitions(render-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOU
 add_executable(sppm-bench sppm_bench.cpp)
 target_link_libraries(sppm-bench PRIVATE photon::photon photon_warnings)
 target_compile_definitions(sppm-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# ---- sppm-threads-bench (the SPPM issue's 2 threads >= 1.8x one): 1 against 2 threads, median wall
+# and processor time, and the per-stage profile. Run by hand: build-dir/bench/sppm-threads-bench.
+add_executable(sppm-threads-bench sppm_threads_bench.cpp)
+target_link_libraries(sppm-threads-bench PRIVATE photon::photon photon_warnings)
+target_compile_definitions(sppm-threads-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

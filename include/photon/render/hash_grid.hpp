@@ -8,7 +8,9 @@
 ///   others that share the bucket: callers test the distance);
 /// - items are inserted in index order, so a bucket lists them in increasing index order and a
 ///   query's visiting order is fixed: it does not depend on threads;
-/// - the cell size is the largest radius (so an item covers at most 2 x 2 x 2 cells).
+/// - the cell size is the largest radius (so an item's box meets at most 4 x 4 x 4 cells);
+/// - the buckets are compressed rows (offsets into one array of item indices), built on threads.
+#include <photon/core/parallel.hpp>
 #include <photon/math/vec.hpp>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace photon {
@@ -27,48 +30,108 @@ public:
     /// An empty grid.
     hash_grid() = default;
 
-    /// The grid over items with centres `centres[i]` and radii `radii[i]`; an item with a
-    /// non-positive or non-finite radius, or a non-finite centre, is left out.
-    hash_grid(std::span<const dvec3> centres, std::span<const double> radii) {
+    /// The grid over items with centres `centres[i]` and radii `radii[i]`, built on `threads`
+    /// threads (0: all; the grid is the same for any count); an item with a non-positive or
+    /// non-finite radius, or a non-finite centre, is left out.
+    hash_grid(std::span<const dvec3> centres, std::span<const double> radii, unsigned threads = 1) {
         const std::size_t n = std::min(centres.size(), radii.size());
-        double largest = 0.0;
-        bool any = false;
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!valid(centres[i], radii[i])) continue;
-            largest = std::max(largest, radii[i]);
-            if (!any) lo_ = hi_ = centres[i];
-            lo_ = glm::min(lo_, centres[i]);
-            hi_ = glm::max(hi_, centres[i]);
-            any = true;
+        if (!bound(centres, radii, n, threads)) return;
+        // Compressed rows: T contiguous ranges of items, each counting its items' buckets, then
+        // every (bucket, range) a start in bucket order, range order, and each range writing its
+        // items there in index order: a bucket lists its items in increasing index order, whatever T.
+        // A power of two >= n buckets, indexed by the top bits of a multiplicative hash (no division).
+        while ((std::size_t(1) << bits_) < n) ++bits_;
+        const std::size_t buckets = std::size_t(1) << bits_;
+        const std::size_t parts = std::min<std::size_t>(threads == 0 ? hardware_threads() : std::max(1u, threads),
+                                                        std::max<std::size_t>(n / 4096, 1));
+        std::vector<std::size_t> start(parts * buckets, 0); // range t's next slot in bucket b: [t * buckets + b]
+        const auto each_range = [&](auto&& visit) {
+            parallel_for(parts, unsigned(parts), 1, [&](std::size_t t, std::size_t) {
+                for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i)
+                    for_buckets(centres[i], radii[i], [&](std::size_t h) { visit(t, h, i); });
+            });
+        };
+        each_range([&](std::size_t t, std::size_t h, std::size_t) { ++start[t * buckets + h]; });
+        offsets_.assign(buckets + 1, 0);
+        std::size_t total = 0;
+        for (std::size_t h = 0; h < buckets; ++h) {
+            offsets_[h] = total;
+            for (std::size_t t = 0; t < parts; ++t) total += std::exchange(start[t * buckets + h], total);
         }
-        if (!any) return;
-        cell_ = largest;
-        buckets_.assign(std::max<std::size_t>(n, 1), {});
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!valid(centres[i], radii[i])) continue;
-            const auto a = cell_of(centres[i] - dvec3(radii[i]));
-            const auto b = cell_of(centres[i] + dvec3(radii[i]));
-            for (std::int64_t z = a[2]; z <= b[2]; ++z)
-                for (std::int64_t y = a[1]; y <= b[1]; ++y)
-                    for (std::int64_t x = a[0]; x <= b[0]; ++x) {
-                        auto& bucket = buckets_[hash(x, y, z)];
-                        // A bucket may already hold i (two of its cells hash alike): once is enough.
-                        if (bucket.empty() || bucket.back() != i) bucket.push_back(std::uint32_t(i));
-                    }
-        }
+        offsets_[buckets] = total;
+        items_.resize(total);
+        each_range([&](std::size_t t, std::size_t h, std::size_t i) { items_[start[t * buckets + h]++] = std::uint32_t(i); });
     }
 
     /// The items that may cover x (a superset, in increasing index order); empty when x is not finite.
     [[nodiscard]] std::span<const std::uint32_t> candidates(const dvec3& x) const noexcept {
-        if (buckets_.empty() || !is_finite(x)) return {};
+        if (offsets_.empty() || !is_finite(x)) return {};
         const auto c = cell_of(x);
-        return buckets_[hash(c[0], c[1], c[2])];
+        const std::size_t h = hash(c[0], c[1], c[2]);
+        return {items_.data() + offsets_[h], offsets_[h + 1] - offsets_[h]};
     }
 
     /// The cell size (the largest radius; 0 when empty).
     [[nodiscard]] double cell_size() const noexcept { return cell_; }
 
 private:
+    /// The items' bounds and the cell size (the largest radius); false when no item is valid.
+    bool bound(std::span<const dvec3> centres, std::span<const double> radii, std::size_t n, unsigned threads) {
+        struct box {
+            dvec3 lo{0.0}, hi{0.0};
+            double largest = 0.0;
+            bool any = false;
+        };
+        const unsigned parts = unsigned(std::min<std::size_t>(threads == 0 ? hardware_threads() : std::max(1u, threads),
+                                                             std::max<std::size_t>(n / 4096, 1)));
+        std::vector<box> boxes(parts);
+        parallel_for(parts, parts, 1, [&](std::size_t t, std::size_t) {
+            box& b = boxes[t];
+            for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
+                if (!valid(centres[i], radii[i])) continue;
+                b.largest = std::max(b.largest, radii[i]);
+                if (!b.any) b.lo = b.hi = centres[i];
+                b.lo = glm::min(b.lo, centres[i]);
+                b.hi = glm::max(b.hi, centres[i]);
+                b.any = true;
+            }
+        });
+        bool any = false; // min and max are exact: the parts' order does not matter
+        for (const box& b : boxes) {
+            if (!b.any) continue;
+            lo_ = any ? glm::min(lo_, b.lo) : b.lo;
+            hi_ = any ? glm::max(hi_, b.hi) : b.hi;
+            cell_ = std::max(cell_, b.largest);
+            any = true;
+        }
+        return any;
+    }
+
+    /// Calls visit(bucket) once for each distinct bucket of the cells item (c, r) overlaps.
+    template <class Visit>
+    void for_buckets(const dvec3& c, double r, Visit&& visit) const {
+        if (!valid(c, r)) return;
+        const auto a = cell_of(c - dvec3(r));
+        const auto b = cell_of(c + dvec3(r));
+        // A box of side 2 r <= 2 cells meets 3 cells a side, 4 when rounding puts an end just past a
+        // cell boundary: at most 64 cells.
+        std::array<std::size_t, 64> seen; // the first k are set
+        std::uint64_t mask = 0;           // bit h mod 64 of each seen h: most new buckets skip the search
+        std::size_t k = 0;
+        for (std::int64_t z = a[2]; z <= b[2]; ++z)
+            for (std::int64_t y = a[1]; y <= b[1]; ++y)
+                for (std::int64_t x = a[0]; x <= b[0]; ++x) {
+                    const std::size_t h = hash(x, y, z);
+                    const std::uint64_t bit = std::uint64_t(1) << (h & 63);
+                    // Two of its cells may hash alike: the item is listed once a bucket.
+                    if ((mask & bit) && std::find(seen.begin(), seen.begin() + std::ptrdiff_t(k), h) != seen.begin() + std::ptrdiff_t(k))
+                        continue;
+                    mask |= bit;
+                    if (k < seen.size()) seen[k++] = h;
+                    visit(h);
+                }
+    }
+
     [[nodiscard]] static bool valid(const dvec3& c, double r) noexcept {
         return is_finite(c) && std::isfinite(r) && r > 0.0;
     }
@@ -83,12 +146,15 @@ private:
     [[nodiscard]] std::size_t hash(std::int64_t x, std::int64_t y, std::int64_t z) const noexcept {
         const std::uint64_t h = (std::uint64_t(x) * 73856093u) ^ (std::uint64_t(y) * 19349663u) ^
                                 (std::uint64_t(z) * 83492791u);
-        return std::size_t(h % buckets_.size());
+        // Fibonacci hashing (Knuth 6.4): the top bits_ bits of h times 2^64 / golden ratio.
+        return bits_ == 0 ? 0 : std::size_t((h * 0x9e37'79b9'7f4a'7c15ull) >> (64 - bits_));
     }
 
     dvec3 lo_{0.0}, hi_{0.0};
     double cell_ = 0.0;
-    std::vector<std::vector<std::uint32_t>> buckets_;
+    unsigned bits_ = 0; // 2^bits_ buckets
+    std::vector<std::size_t> offsets_;  // bucket b lists items_[offsets_[b], offsets_[b + 1])
+    std::vector<std::uint32_t> items_;
 };
 
 } // namespace photon

@@ -29,7 +29,18 @@
 /// whoever traced them: a fixed-order merge. It was chosen over exact fixed-point accumulation
 /// because the splats' magnitudes span many decades (beta f Phi near a caustic against a dim wall):
 /// a fixed point would need a scale per scene and could overflow or lose the small ones; the
-/// ordered merge costs a log per batch (bounded: a wave of 4 batches a thread at a time).
+/// ordered merge costs a log per batch (bounded: a wave of 16 batches a thread at a time).
+/// Every stage runs on `threads` threads: the camera pass by rows, the photons by batches, the merge
+/// by pixel ranges (thread t adds, in batch order and log order, only the splats of its pixels: the
+/// same sums in the same order, so the same bits), the update by pixels, the grid by buckets.
+///
+/// Sharded (several processes, rendering-notes "Past one machine"; sppm_wire.hpp): instead of
+/// `iterate()`, every process calls `trace_camera(share)` (its contiguous rows), hands every
+/// process's bytes, in rank order, to `take_camera`, then `trace_photons(share)` (its contiguous
+/// batches) and every process's bytes, in rank order, to `take_photons`. Rank order is row order and
+/// batch order, so each process merges the same splats in the same order as one process does and
+/// holds the same per-pixel state: the image has the one-process bits on every rank. The transport
+/// (MPI, or threads in a test) is the caller's; nothing here knows it.
 #include <photon/core/parallel.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/math/ray.hpp>
@@ -40,6 +51,7 @@
 #include <photon/render/hash_grid.hpp>
 #include <photon/render/render_options.hpp>
 #include <photon/render/sppm_events.hpp>
+#include <photon/render/sppm_wire.hpp>
 #include <photon/scene/camera.hpp>
 #include <photon/scene/hit.hpp>
 #include <photon/scene/traceable_scene.hpp>
@@ -49,11 +61,18 @@
 #include <photon/trace/walk.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <concepts>
+#include <ctime>
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
 #include <numbers>
 #include <optional>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -84,6 +103,28 @@ struct sppm_options {
     return std::nullopt;
 }
 
+/// Where an SPPM renderer's time went, summed over its iterations: wall and processor seconds
+/// (std::clock: every thread of the process, so a busy machine does not inflate it) per stage.
+struct sppm_profile {
+    /// One stage's seconds.
+    struct stage {
+        double wall = 0.0; ///< elapsed (steady clock)
+        double cpu = 0.0;  ///< processor time of the whole process
+    };
+    stage camera;  ///< visible points and direct light
+    stage grid;    ///< the hash grid over the visible points
+    stage photons; ///< tracing the photons into splat logs
+    stage merge;   ///< adding the logs into Phi and M in batch order
+    stage update;  ///< the per-pixel N, r, tau update
+};
+
+/// A scene whose materials are a vector `material_at` returns references into (the sharded steps
+/// send a visible point's material as its index).
+template <class S>
+concept scene_with_materials = requires(const S& s) {
+    { s.materials() } -> std::same_as<const std::vector<material>&>;
+};
+
 /// SPPM over a scene, one iteration at a time (see the file comment).
 template <traceable_scene Scene, class Bsdf = course_bsdf>
 class sppm_renderer {
@@ -103,35 +144,111 @@ public:
         phi_.assign(n, dvec3(0.0));
         m_.assign(n, 0);
         points_.assign(n, visible_point{});
+        radii_.assign(n, 0.0);
+        centres_.assign(n, dvec3(0.0));
     }
 
     /// Runs one more iteration.
     void iterate() {
         const std::uint64_t key = std::uint64_t(done_) + 1; // iteration 0 of the keys is the one-shot passes'
-        camera_pass(key);
-        std::vector<double> radii(radius_.size(), 0.0);
-        std::vector<dvec3> centres(radius_.size(), dvec3(0.0));
-        for (std::size_t p = 0; p < radius_.size(); ++p) {
-            if (!points_[p].mat) continue;
-            radii[p] = radius_[p];
-            centres[p] = points_[p].position;
+        timed(profile_.camera, [&] {
+            camera_rows(0, std::size_t(view_.height), key, [&](std::size_t p, const visible_point& vp, const dvec3& ld) {
+                points_[p] = vp;
+                if (vp.mat) ld_[p] += ld;
+            });
+        });
+        timed(profile_.grid, [&] { build_grid(); });
+        photon_pass(key);
+        timed(profile_.update, [&] { update(); });
+        report(1.0);
+    }
+
+    /// Sharded step 1: the camera pass over this share's rows, as bytes (sppm_wire.hpp); changes
+    /// nothing here: `take_camera` applies every share's bytes, this one's included.
+    [[nodiscard]] std::vector<std::byte> trace_camera(sppm_share share) const
+        requires scene_with_materials<Scene>
+    {
+        const auto [row0, row1] = share_range(std::size_t(view_.height), share);
+        const std::size_t w = std::size_t(view_.width), first = row0 * w, count = (row1 - row0) * w;
+        std::vector<visible_point> pts(count);
+        std::vector<dvec3> ld(count, dvec3(0.0));
+        camera_rows(row0, row1, std::uint64_t(done_) + 1, [&](std::size_t p, const visible_point& vp, const dvec3& l) {
+            pts[p - first] = vp;
+            ld[p - first] = l;
+        });
+        const material* base = scene_->materials().data();
+        wire_writer out;
+        out.reserve(16 + count * 124);
+        out.put(std::uint64_t(first));
+        out.put(std::uint64_t(count));
+        for (std::size_t i = 0; i < count; ++i) {
+            const visible_point& vp = pts[i];
+            out.put(vp.mat ? std::uint32_t(vp.mat - base) : no_point);
+            if (!vp.mat) continue;
+            for (const dvec3& v : {vp.position, vp.normal, vp.wo, vp.beta, ld[i]}) out.put(v);
         }
-        const hash_grid grid(centres, radii);
-        photon_pass(key, grid, radii);
-        // The per-pixel update (pbrt-v4, SPPMIntegrator: N, r, tau with gamma = alpha).
-        for (std::size_t p = 0; p < radius_.size(); ++p) {
-            if (m_[p] > 0) {
-                const double m = double(m_[p]);
-                const double n_new = n_[p] + options_.alpha * m;
-                const double r_new = radius_[p] * std::sqrt(n_new / (n_[p] + m));
-                tau_[p] = (tau_[p] + points_[p].beta * phi_[p]) * (r_new * r_new) / (radius_[p] * radius_[p]);
-                n_[p] = n_new;
-                radius_[p] = r_new;
+        return out.take();
+    }
+
+    /// Sharded step 2: every share's camera bytes, in rank order (they must cover the rows in
+    /// order): sets each pixel's visible point, adds its Ld, builds the hash grid.
+    void take_camera(std::span<const std::vector<std::byte>> parts)
+        requires scene_with_materials<Scene>
+    {
+        timed(profile_.camera, [&] {
+            const auto& materials = scene_->materials();
+            std::size_t next = 0;
+            for (std::size_t r = 0; r < parts.size(); ++r) {
+                wire_reader in(parts[r], "camera part " + std::to_string(r));
+                const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
+                if (first != next || count > points_.size() - next) in.fail("pixels out of order or range");
+                for (std::size_t p = next; p < next + count; ++p) {
+                    const auto m = in.get<std::uint32_t>();
+                    visible_point vp;
+                    if (m != no_point) {
+                        if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
+                        vp.mat = &materials[m];
+                        vp.position = in.get_vec();
+                        vp.normal = in.get_vec();
+                        vp.wo = in.get_vec();
+                        vp.beta = in.get_vec();
+                        ld_[p] += in.get_vec();
+                    }
+                    points_[p] = vp;
+                }
+                in.finish();
+                next += count;
             }
-            phi_[p] = dvec3(0.0);
-            m_[p] = 0;
-        }
-        ++done_;
+            if (next != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
+        });
+        timed(profile_.grid, [&] { build_grid(); });
+        camera_taken_ = true;
+    }
+
+    /// Sharded step 3: this share's photon batches traced into splat logs, as bytes (after
+    /// `take_camera` of this iteration).
+    [[nodiscard]] std::vector<std::byte> trace_photons(sppm_share share) {
+        if (!camera_taken_) throw std::logic_error("sppm: trace_photons before take_camera");
+        const std::uint64_t key = std::uint64_t(done_) + 1;
+        const auto [b0, b1] = share_range(batch_count(), share);
+        std::vector<std::vector<sppm_splat>> logs(b1 - b0);
+        timed(profile_.photons, [&] { trace_batches(key, b0, logs); });
+        return encode_splats(logs);
+    }
+
+    /// Sharded step 4: every share's photon bytes, in rank order: merged into Phi and M in that
+    /// (batch) order, then the per-pixel update; the iteration is done.
+    void take_photons(std::span<const std::vector<std::byte>> parts) {
+        if (!camera_taken_) throw std::logic_error("sppm: take_photons before take_camera");
+        std::vector<std::vector<sppm_splat>> logs(parts.size());
+        timed(profile_.merge, [&] {
+            for (std::size_t r = 0; r < parts.size(); ++r)
+                logs[r] = decode_splats(parts[r], points_.size(), "photon part " + std::to_string(r));
+            merge(logs);
+        });
+        timed(profile_.update, [&] { update(); });
+        camera_taken_ = false;
+        report(1.0);
     }
 
     /// Iterations run so far.
@@ -157,21 +274,144 @@ public:
     [[nodiscard]] const camera& view() const noexcept { return view_; }
     /// The settings.
     [[nodiscard]] const sppm_options& options() const noexcept { return options_; }
+    /// Where the time went so far.
+    [[nodiscard]] const sppm_profile& profile() const noexcept { return profile_; }
 
 private:
-    void camera_pass(std::uint64_t key) {
-        parallel_for(std::size_t(view_.height), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t row = begin; row < end; ++row)
+    template <class F>
+    static void timed(sppm_profile::stage& s, F&& f) {
+        const auto w0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
+        f();
+        s.cpu += double(std::clock() - c0) / CLOCKS_PER_SEC;
+        s.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    }
+
+    [[nodiscard]] unsigned threads() const noexcept {
+        return std::max(1u, shared_.threads == 0 ? hardware_threads() : shared_.threads);
+    }
+
+    [[nodiscard]] std::size_t batch_count() const noexcept {
+        return (options_.photons_per_iteration + options_.batch_size - 1) / options_.batch_size;
+    }
+
+    /// Tells `progress` the run's fraction done: `within` of the iteration under way.
+    void report(double within) const {
+        if (!shared_.progress) return;
+        shared_.progress(std::min(1.0, (double(done_) + within) / double(std::max(1, options_.iterations))));
+    }
+
+    /// The camera pass over rows [row0, row1): sink(p, visible point, its Ld increment) per pixel.
+    template <class Sink>
+    void camera_rows(std::size_t row0, std::size_t row1, std::uint64_t key, Sink&& sink) const {
+        parallel_for(row1 - row0, shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t row = row0 + begin; row < row0 + end; ++row)
                 for (int column = 0; column < view_.width; ++column) {
                     const std::size_t p = std::size_t(row) * std::size_t(view_.width) + std::size_t(column);
                     pcg32 rng = pcg32::keyed(camera_stream(shared_.seed, p, key));
                     const double u = rng.uniform();
                     const double v = rng.uniform();
                     const int j = view_.height - 1 - int(row);
-                    points_[p] = visible(view_.pixel_ray(column, j, u, v), rng);
-                    if (points_[p].mat) ld_[p] += points_[p].beta * direct(points_[p]);
+                    const visible_point vp = visible(view_.pixel_ray(column, j, u, v), rng);
+                    sink(p, vp, vp.mat ? vp.beta * direct(vp) : dvec3(0.0));
                 }
         });
+    }
+
+    /// The hash grid over this iteration's visible points, each with its pixel's radius.
+    void build_grid() {
+        parallel_for(radius_.size(), shared_.threads, 1 << 14, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t p = begin; p < end; ++p) {
+                radii_[p] = points_[p].mat ? radius_[p] : 0.0;
+                centres_[p] = points_[p].mat ? points_[p].position : dvec3(0.0);
+            }
+        });
+        grid_ = hash_grid(centres_, radii_, shared_.threads);
+    }
+
+    /// The per-pixel update (pbrt-v4, SPPMIntegrator: N, r, tau with gamma = alpha); then a new iteration.
+    void update() {
+        parallel_for(radius_.size(), shared_.threads, 1 << 14, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t p = begin; p < end; ++p) {
+                if (m_[p] > 0) {
+                    const double m = double(m_[p]);
+                    const double n_new = n_[p] + options_.alpha * m;
+                    const double r_new = radius_[p] * std::sqrt(n_new / (n_[p] + m));
+                    tau_[p] = (tau_[p] + points_[p].beta * phi_[p]) * (r_new * r_new) / (radius_[p] * radius_[p]);
+                    n_[p] = n_new;
+                    radius_[p] = r_new;
+                }
+                phi_[p] = dvec3(0.0);
+                m_[p] = 0;
+            }
+        });
+        ++done_;
+    }
+
+    /// The fixed-order merge: the logs in order, each in photon order, into Phi and M. Thread t of T
+    /// takes the pixels [n t / T, n (t + 1) / T) and skips the others' splats.
+    void merge(std::span<const std::vector<sppm_splat>> logs) {
+        std::size_t splats = 0;
+        for (const auto& log : logs) splats += log.size();
+        const unsigned t_count = splats < 8192 ? 1u : threads(); // a small merge is not worth the threads
+        parallel_for(t_count, t_count, 1, [&](std::size_t t0, std::size_t t1) {
+            const auto [lo, hi] = share_range(phi_.size(), sppm_share{unsigned(t0), t_count});
+            (void)t1;
+            for (const auto& log : logs)
+                for (const sppm_splat& s : log)
+                    if (s.pixel >= lo && s.pixel < hi) {
+                        phi_[s.pixel] += s.value;
+                        ++m_[s.pixel];
+                    }
+        });
+    }
+
+    /// Traces batches b0, b0 + 1, ... (one a log) into `logs`, on the threads.
+    void trace_batches(std::uint64_t key, std::size_t b0, std::span<std::vector<sppm_splat>> logs) {
+        const auto& lights = scene_->lights();
+        if (lights.empty()) return;
+        const std::size_t total = options_.photons_per_iteration;
+        const std::vector<std::size_t> shares = physical_flux{}.shares(lights, total);
+        std::vector<std::size_t> first(lights.size() + 1, 0); // photon g is light k's g - first[k]
+        for (std::size_t k = 0; k < lights.size(); ++k) first[k + 1] = first[k] + shares[k];
+        const sppm_events<Bsdf> policy{bsdf_, &grid_, &points_, &radii_};
+        const std::size_t batch = options_.batch_size, batches = batch_count();
+        std::atomic<std::size_t> traced{0};
+        std::mutex progress_mutex;
+        parallel_for(logs.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t b = begin; b < end; ++b) {
+                std::vector<sppm_splat>& log = logs[b];
+                log.clear();
+                const std::size_t g0 = (b0 + b) * batch, g1 = std::min(total, g0 + batch);
+                std::size_t k = 0;
+                for (std::size_t g = g0; g < g1; ++g) {
+                    while (g >= first[k + 1]) ++k;
+                    const light& source = lights[k];
+                    const std::uint64_t index = g - first[k];
+                    pcg32 rng = pcg32::keyed(stream_id{shared_.seed, std::uint32_t(k), stream_pass::global, key, index});
+                    const dvec3 power = physical_flux{}.emitted_power(source) * (double(total) / double(shares[k]));
+                    photon_t ph(source.location, physical_directions{}.emit(rng), power);
+                    (void)walk(*scene_, ph, rng, policy, log, options_.max_bounce);
+                }
+                const std::size_t done = traced.fetch_add(1) + 1;
+                if (shared_.progress) {
+                    const std::lock_guard lock(progress_mutex);
+                    report(double(b0 + done) / double(batches + 1));
+                }
+            }
+        });
+    }
+
+    /// All of this iteration's photons, in waves of 16 batches a thread: traced, then merged.
+    void photon_pass(std::uint64_t key) {
+        const std::size_t batches = batch_count();
+        const std::size_t wave = std::size_t(threads()) * 16;
+        std::vector<std::vector<sppm_splat>> logs(std::min(wave, batches));
+        for (std::size_t b0 = 0; b0 < batches; b0 += wave) {
+            const std::span<std::vector<sppm_splat>> these(logs.data(), std::min(batches, b0 + wave) - b0);
+            timed(profile_.photons, [&] { trace_batches(key, b0, these); });
+            timed(profile_.merge, [&] { merge(these); });
+        }
     }
 
     /// The camera path's first diffuse vertex (see the file comment, step 1).
@@ -228,57 +468,21 @@ private:
         return spawn_origin(vp.position, vp.normal, wi, vp.error_scale);
     }
 
-    void photon_pass(std::uint64_t key, const hash_grid& grid, const std::vector<double>& radii) {
-        const auto& lights = scene_->lights();
-        if (lights.empty()) return;
-        const std::size_t total = options_.photons_per_iteration;
-        const std::vector<std::size_t> shares = physical_flux{}.shares(lights, total);
-        std::vector<std::size_t> first(lights.size() + 1, 0); // photon g is light k's g - first[k]
-        for (std::size_t k = 0; k < lights.size(); ++k) first[k + 1] = first[k] + shares[k];
-        const sppm_events<Bsdf> policy{bsdf_, &grid, &points_, &radii};
-        const std::size_t batch = options_.batch_size;
-        const std::size_t batches = (total + batch - 1) / batch;
-        const unsigned threads = shared_.threads == 0 ? hardware_threads() : shared_.threads;
-        const std::size_t wave = std::size_t(std::max(1u, threads)) * 4;
-        std::vector<std::vector<sppm_splat>> logs(wave);
-        for (std::size_t b0 = 0; b0 < batches; b0 += wave) {
-            const std::size_t b1 = std::min(batches, b0 + wave);
-            parallel_for(b1 - b0, threads, 1, [&](std::size_t begin, std::size_t end) {
-                for (std::size_t b = begin; b < end; ++b) {
-                    std::vector<sppm_splat>& log = logs[b];
-                    log.clear();
-                    const std::size_t g0 = (b0 + b) * batch, g1 = std::min(total, g0 + batch);
-                    std::size_t k = 0;
-                    for (std::size_t g = g0; g < g1; ++g) {
-                        while (g >= first[k + 1]) ++k;
-                        const light& source = lights[k];
-                        const std::uint64_t index = g - first[k];
-                        pcg32 rng = pcg32::keyed(stream_id{shared_.seed, std::uint32_t(k), stream_pass::global, key, index});
-                        const dvec3 power = physical_flux{}.emitted_power(source) * (double(total) / double(shares[k]));
-                        photon_t ph(source.location, physical_directions{}.emit(rng), power);
-                        (void)walk(*scene_, ph, rng, policy, log, options_.max_bounce);
-                    }
-                }
-            });
-            // The fixed-order merge: batches in order, each log in photon order.
-            for (std::size_t b = 0; b < b1 - b0; ++b)
-                for (const sppm_splat& s : logs[b]) {
-                    phi_[s.pixel] += s.value;
-                    ++m_[s.pixel];
-                }
-        }
-    }
-
     const Scene* scene_;
     camera view_;
     sppm_options options_;
     render_options shared_;
     Bsdf bsdf_;
     int done_ = 0;
+    bool camera_taken_ = false; // sharded: take_camera ran this iteration
     std::vector<double> radius_, n_;
     std::vector<dvec3> tau_, ld_, phi_;
     std::vector<std::uint64_t> m_;
     std::vector<visible_point> points_;
+    std::vector<double> radii_;  // this iteration's: radius_ where a visible point is, else 0
+    std::vector<dvec3> centres_; // this iteration's visible points' positions (0 where none)
+    hash_grid grid_;
+    sppm_profile profile_;
 };
 
 } // namespace photon

@@ -1,0 +1,143 @@
+#pragma once
+/// \file
+/// SPPM's pieces as bytes, for running one iteration on R processes (render/sppm.hpp, "Sharded";
+/// rendering-notes, "Past one machine"). Conventions:
+/// - a share is rank r of R taking the contiguous items [floor(n r / R), floor(n (r + 1) / R)) of n
+///   (camera rows, photon batches): in rank order the shares are the items in order;
+/// - bytes are the host's (memcpy of IEEE doubles and fixed-width integers): every process of a run
+///   is the same program on the same architecture, so a double arrives with its bits;
+/// - a camera part: the first pixel and pixel count (u64 each), then per pixel a u32 material index
+///   (`no_point`: no visible point, nothing follows) and position, normal, wo, beta and the Ld
+///   increment (15 doubles): 124 bytes a pixel that has a visible point, 4 one that has none;
+/// - a photon part: the splat count (u64), then per splat the pixel (u32) and f Phi (3 doubles):
+///   28 bytes a splat, in the part's photon order;
+/// - a decoder checks sizes and indices and throws `std::runtime_error` on a malformed part.
+#include <photon/math/vec.hpp>
+#include <photon/render/sppm_events.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace photon {
+
+/// This process's place among the processes sharing an SPPM run.
+struct sppm_share {
+    unsigned rank = 0;  ///< this process, 0 .. ranks - 1
+    unsigned ranks = 1; ///< processes sharing the run
+};
+
+/// The contiguous items [begin, end) of n that share `s` takes (see the file comment).
+[[nodiscard]] constexpr std::pair<std::size_t, std::size_t> share_range(std::size_t n, sppm_share s) noexcept {
+    const std::size_t ranks = s.ranks ? s.ranks : 1;
+    // floor(n r / R) without overflow: (n / R) r + floor((n mod R) r / R).
+    const auto cut = [&](std::size_t r) { return n / ranks * r + n % ranks * r / ranks; };
+    return {cut(s.rank), cut(s.rank + 1)};
+}
+
+/// The material index of a pixel without a visible point.
+inline constexpr std::uint32_t no_point = 0xffff'ffffu;
+
+/// Appends fixed-width values to a byte buffer.
+class wire_writer {
+public:
+    /// Appends the bytes of a trivially copyable value.
+    template <class T>
+    void put(const T& value) {
+        const std::size_t at = bytes_.size();
+        bytes_.resize(at + sizeof(T));
+        std::memcpy(bytes_.data() + at, &value, sizeof(T));
+    }
+    /// Appends a vector's three doubles.
+    void put(const dvec3& v) {
+        put(v.x);
+        put(v.y);
+        put(v.z);
+    }
+    /// Reserves room for `n` more bytes.
+    void reserve(std::size_t n) { bytes_.reserve(bytes_.size() + n); }
+    /// The bytes so far (moved out).
+    [[nodiscard]] std::vector<std::byte> take() noexcept { return std::move(bytes_); }
+
+private:
+    std::vector<std::byte> bytes_;
+};
+
+/// Reads fixed-width values from bytes, throwing on a short part.
+class wire_reader {
+public:
+    /// A reader of `bytes`; `what` names the part in errors.
+    wire_reader(std::span<const std::byte> bytes, std::string what) : bytes_(bytes), what_(std::move(what)) {}
+
+    /// The next value.
+    template <class T>
+    [[nodiscard]] T get() {
+        need(sizeof(T));
+        T value;
+        std::memcpy(&value, bytes_.data() + at_, sizeof(T));
+        at_ += sizeof(T);
+        return value;
+    }
+    /// The next three doubles.
+    [[nodiscard]] dvec3 get_vec() {
+        const double x = get<double>(), y = get<double>(), z = get<double>();
+        return {x, y, z};
+    }
+    /// Throws unless every byte was read.
+    void finish() const {
+        if (at_ != bytes_.size()) fail(std::to_string(bytes_.size() - at_) + " bytes left over");
+    }
+    /// Throws a malformed-part error saying `why`.
+    [[noreturn]] void fail(const std::string& why) const {
+        throw std::runtime_error("sppm: malformed " + what_ + ": " + why);
+    }
+
+private:
+    void need(std::size_t n) const {
+        if (bytes_.size() - at_ < n) fail("ends early (" + std::to_string(bytes_.size()) + " bytes)");
+    }
+    std::span<const std::byte> bytes_;
+    std::string what_;
+    std::size_t at_ = 0;
+};
+
+/// Bytes a splat takes on the wire.
+inline constexpr std::size_t splat_wire_bytes = sizeof(std::uint32_t) + 3 * sizeof(double);
+
+/// The photon part of splat logs (in order): their splats, concatenated.
+[[nodiscard]] inline std::vector<std::byte> encode_splats(std::span<const std::vector<sppm_splat>> logs) {
+    std::uint64_t count = 0;
+    for (const auto& log : logs) count += log.size();
+    wire_writer w;
+    w.reserve(sizeof count + count * splat_wire_bytes);
+    w.put(count);
+    for (const auto& log : logs)
+        for (const sppm_splat& s : log) {
+            w.put(s.pixel);
+            w.put(s.value);
+        }
+    return w.take();
+}
+
+/// The splats of a photon part, each pixel checked against `pixels`.
+[[nodiscard]] inline std::vector<sppm_splat> decode_splats(std::span<const std::byte> part, std::size_t pixels,
+                                                           const std::string& what) {
+    wire_reader r(part, what);
+    const auto count = r.get<std::uint64_t>();
+    if (count > part.size() / splat_wire_bytes) r.fail("claims " + std::to_string(count) + " splats");
+    std::vector<sppm_splat> out(static_cast<std::size_t>(count));
+    for (sppm_splat& s : out) {
+        s.pixel = r.get<std::uint32_t>();
+        if (s.pixel >= pixels) r.fail("pixel " + std::to_string(s.pixel) + " out of " + std::to_string(pixels));
+        s.value = r.get_vec();
+    }
+    r.finish();
+    return out;
+}
+
+} // namespace photon
