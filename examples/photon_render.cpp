@@ -18,10 +18,10 @@
 #include <photon/render/sppm.hpp>
 #ifdef PHOTON_RENDER_WITH_OPENEXR
 #include <photon/io/exr_image.hpp>
+#endif
 
 #include "arguments.hpp"
 #include "png.hpp"
-#endif
 
 #include <CLI/CLI.hpp>
 #include <stb_image_write.h>
@@ -240,18 +240,29 @@ int main(int argc, char** argv) {
                         how.checkpoint > 0 ? ("every " + std::to_string(how.checkpoint) + " iterations").c_str()
                                            : "at the end (and on Ctrl-C)");
             std::signal(SIGINT, on_interrupt);
-            photon::sppm_renderer renderer(scene, view, how.sppm, how.shared);
+            // The bar: the iteration under way, the mean time of the finished ones, and the run's
+            // fraction, which the renderer reports while it traces (after each photon batch).
             photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
+            int completed = 0;
+            double per = 0.0;
+            how.shared.progress = [&](double fraction) {
+                char label[96];
+                if (completed > 0)
+                    std::snprintf(label, sizeof label, "sppm %d/%d, %.3g s/it", std::min(completed + 1, how.sppm.iterations),
+                                  how.sppm.iterations, per);
+                else
+                    std::snprintf(label, sizeof label, "sppm 1/%d", how.sppm.iterations);
+                bar.update(label, fraction);
+            };
+            photon::sppm_renderer renderer(scene, view, how.sppm, how.shared);
             start = clock_type::now();
             double stops_used = 0.0;
             int written = 0;
             while (renderer.iterations_done() < how.sppm.iterations && !interrupted) {
                 renderer.iterate();
                 const int done = renderer.iterations_done();
-                const double per = seconds_since(start) / done;
-                char label[96];
-                std::snprintf(label, sizeof label, "sppm %d/%d, %.3g s/it", done, how.sppm.iterations, per);
-                bar.update(label, double(done) / how.sppm.iterations);
+                completed = done;
+                per = seconds_since(start) / done;
                 if (how.checkpoint > 0 && done % how.checkpoint == 0 && done < how.sppm.iterations) {
                     write_image(renderer.image(), stops_used);
                     written = done;

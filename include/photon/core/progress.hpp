@@ -34,15 +34,16 @@ public:
         std::string bar(static_cast<std::size_t>(filled), '#');
         bar.append(static_cast<std::size_t>(width - filled), '.');
         const double seconds = std::chrono::duration<double>(now - start_).count();
-        std::fprintf(out_, "\r%-8s [%s] %3d%%  %.1f s ", label.c_str(), bar.c_str(),
-                     static_cast<int>(fraction * 100.0), seconds);
+        const int n = std::fprintf(out_, "\r%-8s [%s] %3d%%  %.1f s ", label.c_str(), bar.c_str(),
+                                   static_cast<int>(fraction * 100.0), seconds);
+        longest_ = std::max(longest_, n - 1); // the line's length, without its '\r'
         std::fflush(out_);
     }
 
     /// Erases the bar if it was drawn.
     void finish() noexcept {
         if (!drawn_) return;
-        std::fprintf(out_, "\r%60s\r", "");
+        std::fprintf(out_, "\r%*s\r", longest_, ""); // blanks the longest line drawn
         std::fflush(out_);
         drawn_ = false;
     }
@@ -54,6 +55,7 @@ private:
     clock::time_point start_;
     clock::time_point last_{};
     bool drawn_ = false;
+    int longest_ = 0;
 };
 
 } // namespace photon

@@ -160,7 +160,7 @@ public:
         timed(profile_.grid, [&] { build_grid(); });
         photon_pass(key);
         timed(profile_.update, [&] { update(); });
-        report(1.0);
+        report(0.0);
     }
 
     /// Sharded step 1: the camera pass over this share's rows, as bytes (sppm_wire.hpp); changes
@@ -248,7 +248,7 @@ public:
         });
         timed(profile_.update, [&] { update(); });
         camera_taken_ = false;
-        report(1.0);
+        report(0.0);
     }
 
     /// Iterations run so far.
@@ -295,7 +295,8 @@ private:
         return (options_.photons_per_iteration + options_.batch_size - 1) / options_.batch_size;
     }
 
-    /// Tells `progress` the run's fraction done: `within` of the iteration under way.
+    /// Tells `progress` the run's fraction done (of `options.iterations`): the iterations done and
+    /// `within` of the one under way.
     void report(double within) const {
         if (!shared_.progress) return;
         shared_.progress(std::min(1.0, (double(done_) + within) / double(std::max(1, options_.iterations))));
