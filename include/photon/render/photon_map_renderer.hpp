@@ -100,7 +100,8 @@ template <traceable_scene Scene, class Bsdf = course_bsdf>
 [[nodiscard]] render_maps build_render_maps(const Scene& scene, const photon_map_options& options,
                                             const render_options& shared, Bsdf bsdf = {}) {
     const jensen_tracer<Scene, Bsdf> tracer(
-        scene, {.seed = shared.seed, .max_bounce = options.max_bounce, .threads = shared.threads}, bsdf);
+        scene, {.seed = shared.seed, .max_bounce = options.max_bounce, .threads = shared.threads, .sharing = shared.sharing},
+        bsdf);
     jensen_result caustic = tracer.shoot_caustic(options.caustics ? options.caustic_photons : 0);
     jensen_result global = tracer.shoot_global(options.indirect ? options.global_photons : 0);
     render_maps out;

@@ -14,6 +14,7 @@
 #include <photon/render/render_options.hpp>
 #include <photon/scene/camera.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <concepts>
 #include <cstddef>
@@ -28,7 +29,8 @@ concept camera_sample_function = std::invocable<F&, const ray_t&, pcg32&> &&
                                  std::convertible_to<std::invoke_result_t<F&, const ray_t&, pcg32&>, dvec3>;
 
 /// Renders the film of camera `c` (its width x height; see `film_camera`) with `radiance(ray, rng)`
-/// per sample. `make_radiance()` is called once per worker chunk, so per-thread state (a
+/// per sample, on rows [options.first_row, + options.rows) only (all rows by default: the others
+/// stay black; a row's pixels do not depend on which rows are rendered). `make_radiance()` is called once per worker chunk, so per-thread state (a
 /// radiance_estimator's buffers) lives in the functor it returns.
 template <class Make>
 [[nodiscard]] film render_pixels(const camera& c, const render_options& options, Make&& make_radiance,
@@ -38,13 +40,16 @@ template <class Make>
                   "photon::render_pixels: make_radiance() must return a photon::camera_sample_function");
     film out(c.width, c.height);
     const int spp = options.samples_per_pixel < 1 ? 1 : options.samples_per_pixel;
-    const std::size_t rows = std::size_t(c.height);
+    // Rows [first, first + rows) (options.first_row, options.rows): a share of the film.
+    const std::size_t first = std::size_t(std::clamp(options.first_row, 0, c.height));
+    const std::size_t rows = options.rows > 0 ? std::min(std::size_t(options.rows), std::size_t(c.height) - first)
+                                              : std::size_t(c.height) - first;
     std::atomic<std::size_t> rows_done{0};
     std::mutex progress_mutex;
     // One chunk = one row: enough work a chunk, and rows balance the glass sphere's slow rows.
     parallel_for(rows, options.threads, 1, [&](std::size_t begin, std::size_t end) {
         radiance_fn radiance = make_radiance();
-        for (std::size_t row = begin; row < end; ++row) {
+        for (std::size_t row = first + begin; row < first + end; ++row) {
             for (int column = 0; column < c.width; ++column) {
                 const std::size_t p = out.index(column, int(row));
                 pcg32 rng = pcg32::keyed(camera_stream(options.seed, p, iteration));

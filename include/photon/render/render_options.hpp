@@ -13,6 +13,7 @@
 /// `check_lights`), so camera streams never meet a photon's.
 #include <photon/random/keys.hpp>
 #include <photon/scene/camera.hpp>
+#include <photon/trace/batch_sharing.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -40,6 +41,9 @@ struct render_options {
     unsigned threads = 1;          ///< worker threads; 0: every hardware thread
     std::uint64_t seed = 1;        ///< the run's seed (camera and photon streams)
     std::function<void(double)> progress{}; ///< called with the fraction done, when set
+    int first_row = 0; ///< camera passes render rows [first_row, first_row + rows) only (row 0 on top)
+    int rows = 0;      ///< 0: every row from first_row on; the rows not rendered stay black
+    batch_sharing* sharing = nullptr; ///< photon passes: the processes sharing each batch (null: alone)
 };
 
 /// The camera a film of `options` is rendered through: the scene's, its pixel counts replaced by
@@ -57,6 +61,9 @@ struct render_options {
     if (options.width < 0 || f.width < 2) return "--width: must be at least 2 (got " + std::to_string(f.width) + ")";
     if (options.height < 0 || f.height < 2)
         return "--height: must be at least 2 (got " + std::to_string(f.height) + ")";
+    if (options.first_row < 0 || options.rows < 0 || options.first_row + options.rows > f.height)
+        return "rows [" + std::to_string(options.first_row) + ", " + std::to_string(options.first_row + options.rows) +
+               ") are not rows of the film";
     if (options.samples_per_pixel < 1)
         return "--spp: must be at least 1 (got " + std::to_string(options.samples_per_pixel) + ")";
     return std::nullopt;

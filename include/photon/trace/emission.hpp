@@ -15,6 +15,11 @@
 ///   sequential loop takes them; what is traced past the stop is dropped. So the records, their
 ///   order, their bits and every count in `pass_stats` are the same for any thread count and any
 ///   batch size.
+/// - keyed and shared (`emission_settings::sharing`, batch_sharing.hpp): each process traces only
+///   its contiguous share of each batch's chunks and the outcomes and records are exchanged as
+///   bytes (4 bytes an outcome, then the records' bytes), so every process takes the same outcomes
+///   in the same index order: the same records, bits and counts as one process. Records must be
+///   trivially copyable. Without `sharing` the loop is the one-process loop, untouched.
 /// Give-up bounds (both count emitted photons by index, in both modes, so they hold alike): a
 /// light whose rule asks for N records stops when it has emitted `give_up_after` photons and
 /// recorded none, or `max_emitted_per_record * max(N, 1)` photons; `pass_stats::note` says so.
@@ -25,16 +30,20 @@
 #include <photon/random/keys.hpp>
 #include <photon/random/uniform_random_source.hpp>
 #include <photon/scene/material.hpp>
+#include <photon/trace/batch_sharing.hpp>
 #include <photon/trace/flux_policy.hpp>
 #include <photon/trace/pass_stats.hpp>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <exception>
 #include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace photon {
@@ -66,9 +75,106 @@ struct emission_settings {
     std::uint64_t give_up_after = 1'000'000;    ///< give up after this many with no record
     std::uint64_t max_emitted_per_record = 10'000; ///< give up after this many times the target
     std::function<void(const progress_report&)> progress{}; ///< called on the calling thread
+    batch_sharing* sharing = nullptr; ///< keyed: processes sharing each batch (null: this one alone)
 };
 
 namespace detail {
+
+/// One path's outcome in a keyed batch: how many records it appended and how it ended.
+struct path_outcome {
+    std::uint32_t records;
+    path_end end;
+};
+
+/// What a shared pass keeps between batches (its send and receive buffers).
+struct share_buffers {
+    std::vector<std::byte> mine, all;
+    std::vector<std::size_t> sizes;
+};
+
+/// A shared batch: traces this process's chunks [share_begin(rank), share_begin(rank + 1)) on
+/// `threads` threads with `trace_chunk`, sends their outcomes (each packed in 4 bytes: records << 3
+/// | end) and records, and fills `ends`, `kept` and `tallies` of every other process's chunks
+/// from what they sent, so that all of the batch is known on every process.
+template <class Record, class TraceChunk>
+void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk, unsigned threads,
+                  const TraceChunk& trace_chunk, std::vector<path_outcome>& ends,
+                  std::vector<std::vector<Record>>& kept, std::vector<pass_stats>& tallies, share_buffers& buffers) {
+    static_assert(std::is_trivially_copyable_v<Record>, "photon::emit_photons: shared records must be trivially copyable");
+    const unsigned ranks = sharing.ranks(), rank = sharing.rank();
+    const auto index_of = [&](std::size_t c) { return std::min(ends.size(), c * chunk); };
+    const std::size_t c0 = share_begin(chunks, rank, ranks), c1 = share_begin(chunks, rank + 1, ranks);
+    std::string failure;
+    std::exception_ptr thrown;
+    buffers.mine.clear();
+    try {
+        const std::size_t base = index_of(c0);
+        parallel_for(index_of(c1) - base, threads, chunk,
+                     [&](std::size_t b, std::size_t e) { trace_chunk(base + b, base + e); });
+        // The message: the outcomes, then the records chunk by chunk.
+        std::size_t records = 0;
+        for (std::size_t c = c0; c < c1; ++c) records += kept[c].size();
+        buffers.mine.resize((index_of(c1) - base) * 4 + records * sizeof(Record));
+        std::byte* at = buffers.mine.data();
+        for (std::size_t j = base; j < index_of(c1); ++j, at += 4) {
+            if (ends[j].records >= (1u << 29))
+                throw std::length_error("photon::emit_photons: a path appended more than 2^29 records");
+            const std::uint32_t packed = (ends[j].records << 3) | static_cast<std::uint32_t>(ends[j].end);
+            std::memcpy(at, &packed, 4);
+        }
+        for (std::size_t c = c0; c < c1; ++c) {
+            if (!kept[c].empty()) std::memcpy(at, kept[c].data(), kept[c].size() * sizeof(Record));
+            at += kept[c].size() * sizeof(Record);
+        }
+    } catch (const std::exception& e) {
+        thrown = std::current_exception();
+        failure = e.what();
+        if (failure.empty()) failure = "unknown failure";
+    } catch (...) {
+        thrown = std::current_exception();
+        failure = "unknown failure";
+    }
+    try {
+        sharing.all_gather(buffers.mine, failure, buffers.all, buffers.sizes);
+    } catch (...) {
+        if (thrown) std::rethrow_exception(thrown); // the process that failed reports its own exception
+        throw;
+    }
+    // Every other process's chunks, from its bytes.
+    const std::byte* from = buffers.all.data();
+    for (unsigned r = 0; r < ranks; ++r) {
+        const std::size_t b0 = share_begin(chunks, r, ranks), b1 = share_begin(chunks, r + 1, ranks);
+        const std::byte* end_of_rank = from + buffers.sizes[r];
+        if (r == rank) {
+            from = end_of_rank;
+            continue;
+        }
+        const std::size_t n = index_of(b1) - index_of(b0);
+        if (buffers.sizes[r] < n * 4) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
+        for (std::size_t j = index_of(b0); j < index_of(b1); ++j, from += 4) {
+            std::uint32_t packed = 0;
+            std::memcpy(&packed, from, 4);
+            if ((packed & 7u) > static_cast<std::uint32_t>(path_end::absorbed))
+                throw std::runtime_error("photon::emit_photons: a process sent a bad path end");
+            ends[j] = {packed >> 3, static_cast<path_end>(packed & 7u)};
+        }
+        for (std::size_t c = b0; c < b1; ++c) {
+            std::size_t records = 0;
+            pass_stats tally;
+            for (std::size_t j = index_of(c); j < index_of(c + 1); ++j) {
+                records += ends[j].records;
+                tally.count(ends[j].end);
+            }
+            if (std::size_t(end_of_rank - from) < records * sizeof(Record))
+                throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
+            kept[c].resize(records);
+            if (records > 0) std::memcpy(kept[c].data(), from, records * sizeof(Record));
+            from += records * sizeof(Record);
+            tallies[c] = tally;
+        }
+        if (from != end_of_rank) throw std::runtime_error("photon::emit_photons: a process sent extra bytes");
+    }
+}
 
 /// The state of one light's emission: what was taken so far, the rule and the bounds. The one
 /// place where the stop rule and the give-up bounds are written.
@@ -197,12 +303,16 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
             }
         } else if constexpr (keyed_random_source<Rng>) {
             const unsigned threads = settings.threads == 0 ? hardware_threads() : settings.threads;
+            // A shared pass sizes its batches from every process's threads (the same on all).
+            const unsigned workers = settings.sharing == nullptr ? threads : settings.sharing->workers();
             constexpr std::size_t chunk = 512;                          // indices a thread takes at a time
             constexpr std::size_t largest_batch = std::size_t(1) << 18; // outcomes a batch at most
-            struct outcome {
-                std::uint32_t records; // how many records the path appended
-                path_end end;
-            };
+            using outcome = detail::path_outcome;
+            if constexpr (!std::is_trivially_copyable_v<Record>) {
+                if (settings.sharing != nullptr)
+                    throw std::invalid_argument("photon::emit_photons: a shared pass needs trivially copyable records");
+            }
+            detail::share_buffers share;
             // Each index's outcome; each chunk's records in index order (only those are kept: most
             // caustic photons are discarded) and its path-end counts.
             std::vector<outcome> ends;
@@ -221,7 +331,7 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                                                              : std::max(missing, 4096.0));
                     }
                     // At least a chunk a thread, at most largest_batch unless the threads need more.
-                    const double least = double(chunk * threads);
+                    const double least = double(chunk * workers);
                     size = static_cast<std::uint64_t>(std::clamp(wanted, least, std::max(least, double(largest_batch))));
                 }
                 size = std::min(size, e.room());
@@ -230,7 +340,8 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                 if (kept.size() < chunks) kept.resize(chunks);
                 tallies.assign(chunks, pass_stats{});
                 const std::uint64_t first = e.emitted();
-                parallel_for(ends.size(), threads, chunk, [&](std::size_t begin, std::size_t end) {
+                // Traces the chunk [begin, end) of the batch.
+                const auto trace_chunk = [&](std::size_t begin, std::size_t end) {
                     // Fill a local vector (the chunk's old buffer, for its capacity) and hand it back
                     // at the end: neighbouring chunks' vector headers share cache lines, and writing
                     // them at every record from two threads would bounce those lines between cores.
@@ -250,7 +361,13 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                     }
                     kept[begin / chunk].swap(mine);
                     tallies[begin / chunk] = tally;
-                });
+                };
+                if (settings.sharing == nullptr) {
+                    parallel_for(ends.size(), threads, chunk, trace_chunk);
+                } else if constexpr (std::is_trivially_copyable_v<Record>) {
+                    detail::trace_shared(*settings.sharing, chunks, chunk, threads, trace_chunk, ends, kept, tallies,
+                                         share);
+                }
                 // Take the outcomes in index order, as the sequential loop would. A chunk that
                 // cannot complete the rule nor cross a bound is taken whole; otherwise path by path.
                 for (std::size_t c = 0; c < chunks && !e.done(); ++c) {

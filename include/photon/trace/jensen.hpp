@@ -23,6 +23,7 @@
 #include <photon/random/keys.hpp>
 #include <photon/random/pcg32.hpp>
 #include <photon/scene/traceable_scene.hpp>
+#include <photon/trace/batch_sharing.hpp>
 #include <photon/trace/bsdf.hpp>
 #include <photon/trace/emission.hpp>
 #include <photon/trace/flux.hpp>
@@ -45,6 +46,7 @@ struct jensen_options {
     unsigned threads = 1; ///< 0: every hardware thread
     std::uint64_t give_up_after = 1'000'000;       ///< a light with no deposit after this many stops
     std::uint64_t max_emitted_per_record = 10'000; ///< a light stops after this many times its share
+    batch_sharing* sharing = nullptr; ///< the processes sharing every batch (batch_sharing.hpp); null: alone
 };
 
 /// A photon map's deposits and the counts of the pass that made it (`stats.stored`: deposits).
@@ -150,7 +152,8 @@ private:
             .streams = stream_mode::keyed,
             .threads = options_.threads,
             .give_up_after = options_.give_up_after,
-            .max_emitted_per_record = options_.max_emitted_per_record};
+            .max_emitted_per_record = options_.max_emitted_per_record,
+            .sharing = options_.sharing};
         const jensen_events<Bsdf> policy = events(map);
         pcg32 unused(options_.seed); // keyed streams only: the sequential generator is never drawn
         out.deposits.reserve(n);

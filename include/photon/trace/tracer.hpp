@@ -34,6 +34,7 @@
 #include <photon/core/parallel.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/scene/traceable_scene.hpp>
+#include <photon/trace/batch_sharing.hpp>
 #include <photon/trace/bundles.hpp>
 #include <photon/trace/emission.hpp>
 #include <photon/trace/event_policy.hpp>
@@ -66,6 +67,8 @@ struct tracer_options {
     std::size_t batch = 0;
     /// Called on the calling thread every few thousand photons (may be empty).
     std::function<void(const progress_report&)> progress{};
+    /// Keyed runs: the processes that share every batch (batch_sharing.hpp); null: this one alone.
+    batch_sharing* sharing = nullptr;
 };
 
 /// How many photons of each kind to store.
@@ -195,6 +198,7 @@ public:
             .give_up_after = options_.give_up_after,
             .max_emitted_per_record = options_.max_emitted_per_photon,
             .progress = options_.progress,
+            .sharing = options_.sharing,
         };
         const auto path = [&](photon_t& p, rng_type& rng, std::vector<Record>& out) {
             return walk(p, rng, policy, out);

@@ -1,0 +1,61 @@
+#pragma once
+/// \file
+/// `batch_sharing`: the neutral hook through which several processes (MPI ranks, or simulated ones
+/// in a test) share a keyed photon pass. The core knows nothing of how bytes travel: it only asks
+/// which process it is, how many there are, and for one collective, `all_gather`.
+///
+/// Contract (every process of the group, in the same order):
+/// - `emit_photons` cuts each keyed batch into its chunks of consecutive indices; process r of R
+///   traces only the chunks [C r / R, C (r + 1) / R) of a batch of C chunks (contiguous ranges, in
+///   rank order: the union is the batch, in index order);
+/// - it then calls `all_gather` once a batch with its chunks' outcomes and records as bytes, and
+///   gets every process's bytes back in rank order; so every process runs the same take loop over
+///   the same outcomes, reaches the same stop and has the same records and `pass_stats`;
+/// - a process whose tracing threw passes a non-empty `failure` instead: `all_gather` then throws
+///   `sharing_failure` on every process (the one that failed rethrows its own exception);
+/// - `workers()` is the same number on every process: batch sizes are chosen from it, never from
+///   a process's own thread count (a batch size changes nothing but speed, but all must agree).
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace photon {
+
+/// What `batch_sharing::all_gather` throws when some process of the group failed: the message of
+/// the lowest-ranked failed process, and its rank.
+struct sharing_failure : std::runtime_error {
+    sharing_failure(unsigned failed_rank, const std::string& message, int exit_code = 1)
+        : std::runtime_error("rank " + std::to_string(failed_rank) + ": " + message), rank(failed_rank),
+          code(exit_code) {}
+    unsigned rank; ///< the lowest rank that failed
+    int code;      ///< the exit status it asked for
+};
+
+/// A group of processes sharing keyed photon passes (see the file comment).
+class batch_sharing {
+public:
+    virtual ~batch_sharing() = default;
+    /// This process's rank, 0 <= rank() < ranks().
+    [[nodiscard]] virtual unsigned rank() const noexcept = 0;
+    /// The number of processes (at least 1).
+    [[nodiscard]] virtual unsigned ranks() const noexcept = 0;
+    /// Threads of all processes together (the same number on every process; at least 1).
+    [[nodiscard]] virtual unsigned workers() const noexcept = 0;
+    /// Collective: every process passes its bytes (or, when `failure` is not empty, its failure);
+    /// `all` receives every process's bytes concatenated in rank order and `sizes` their sizes.
+    /// Throws `sharing_failure` on every process when any process failed.
+    virtual void all_gather(std::span<const std::byte> mine, std::string_view failure, std::vector<std::byte>& all,
+                            std::vector<std::size_t>& sizes) = 0;
+};
+
+/// The first chunk of process `rank` when `chunks` chunks are shared by `ranks` processes
+/// (process r takes [share_begin(r), share_begin(r + 1))).
+[[nodiscard]] constexpr std::size_t share_begin(std::size_t chunks, unsigned rank, unsigned ranks) noexcept {
+    // chunks * rank / ranks without overflow for any chunk count a batch can have (< 2^40).
+    return static_cast<std::size_t>((static_cast<unsigned long long>(chunks) * rank) / ranks);
+}
+
+} // namespace photon

@@ -1,0 +1,252 @@
+// The sharded photon pass (trace/batch_sharing.hpp) checked without MPI: R = 1, 2, 3 simulated
+// processes (threads, bytes through memory) with 1 or 2 threads each must give exactly the
+// one-process pass: the same records in the same order with the same bits, and the same
+// pass_stats (every count, the give-up flag and note), for passes stopped by the "N stored" rule
+// in the middle of a batch (several records a path: the last path is cut), by the give-up bound
+// (no record) and by the cap (rare records); and a process that throws makes every process throw
+// its message. The oracle is the one-process run, itself checked against a by-hand replay in
+// emission_test.cpp.
+#include "airball.hpp"
+#include "../support/memory_sharing.hpp"
+
+#include <photon/trace/jensen.hpp>
+#include <photon/trace/tracer.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using photon::dvec3;
+using scene_t = photon::scene<photon::sphere, photon::plane>;
+
+namespace {
+
+using photon::test::airball;
+using photon::test::airball_two_lights;
+
+/// Records a copy of the photon at every event, then the roulette rule decides: several records
+/// a path, so the N-stored rule cuts a path in the middle of a batch.
+template <class Rule>
+struct record_every_hit {
+    Rule rule;
+    template <class Hit, class Rng, class Sink>
+    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
+        photon::photon_t copy = e.photon;
+        copy.stick(dvec3(e.hit.point), e.hit.surface);
+        out.push_back(copy);
+        return rule.at_event(e, rng, out);
+    }
+};
+
+/// Records only photons emitted steeply toward +x, at their first event: the cap stops the pass.
+template <class Rule>
+struct rare_records {
+    Rule rule;
+    template <class Hit, class Rng, class Sink>
+    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
+        if (e.path.bounce == 0 && e.photon.direction().x > 0.8) out.push_back(e.photon);
+        photon::no_records none;
+        return rule.at_event(e, rng, none);
+    }
+};
+
+/// Never records: the give-up bound stops the pass.
+struct never_records {
+    template <class Hit, class Rng, class Sink>
+    photon::event_step at_event(const photon::path_event<Hit>&, Rng&, Sink&) const {
+        return photon::event_step::stop(photon::path_end::absorbed);
+    }
+};
+
+/// Throws at the first event of every path when `fail` is set (the failing process).
+struct throws_when {
+    bool fail;
+    template <class Hit, class Rng, class Sink>
+    photon::event_step at_event(const photon::path_event<Hit>&, Rng&, Sink&) const {
+        if (fail) throw std::domain_error("injected failure on this rank");
+        return photon::event_step::stop(photon::path_end::absorbed);
+    }
+};
+
+struct pass {
+    std::vector<photon::photon_t> records;
+    std::vector<std::uint64_t> emitted; // per light
+    photon::pass_stats stats;
+};
+
+/// The bits of every field (not memcmp: padding bytes are indeterminate).
+template <class V>
+bool same_bits(const V& a, const V& b) {
+    for (int k = 0; k < V::length(); ++k)
+        if (std::memcmp(&a[k], &b[k], sizeof(a[k])) != 0) return false;
+    return true;
+}
+bool same_record(const photon::photon_t& a, const photon::photon_t& b) {
+    return same_bits(a.position(), b.position()) && same_bits(a.direction(), b.direction()) &&
+           same_bits(a.power(), b.power()) && a.surface() == b.surface();
+}
+bool same_record(const photon::deposit& a, const photon::deposit& b) {
+    return same_bits(a.position, b.position) && same_bits(a.direction, b.direction) &&
+           same_bits(a.normal, b.normal) && same_bits(a.power, b.power) && a.surface == b.surface &&
+           a.bounces == b.bounces && a.specular_path == b.specular_path;
+}
+/// The same records in the same order with the same bits.
+template <class T>
+bool same_records(const std::vector<T>& a, const std::vector<T>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (!same_record(a[i], b[i])) return false;
+    return true;
+}
+
+void check_same_stats(const photon::pass_stats& a, const photon::pass_stats& b) {
+    CHECK(a.kind == b.kind);
+    CHECK(a.requested == b.requested);
+    CHECK(a.stored == b.stored);
+    CHECK(a.emitted == b.emitted);
+    CHECK(a.escaped == b.escaped);
+    CHECK(a.bounce_limit == b.bounce_limit);
+    CHECK(a.opaque_first_hit == b.opaque_first_hit);
+    CHECK(a.non_finite == b.non_finite);
+    CHECK(a.absorbed == b.absorbed);
+    CHECK(a.skipped == b.skipped);
+    CHECK(a.gave_up == b.gave_up);
+    CHECK(a.streams == b.streams);
+    CHECK(a.note == b.note);
+}
+
+enum class which { every_hit, rare, never };
+
+template <class Bundle>
+pass run(const scene_t& s, which w, unsigned threads, std::size_t batch, photon::batch_sharing* sharing) {
+    photon::photon_tracer<scene_t, Bundle> tracer(s, {.seed = 5,
+                                                      .give_up_after = 2000,
+                                                      .max_emitted_per_photon = 3,
+                                                      .threads = threads,
+                                                      .streams = photon::stream_mode::keyed,
+                                                      .batch = batch,
+                                                      .sharing = sharing});
+    pass out;
+    const auto take = [&](std::size_t, std::vector<photon::photon_t>& r, std::uint64_t emitted) {
+        out.records.insert(out.records.end(), r.begin(), r.end());
+        out.emitted.push_back(emitted);
+    };
+    switch (w) {
+    case which::every_hit:
+        out.stats = tracer.template trace_pass<photon::photon_t>(
+            photon::photon_kind::global, 4001, record_every_hit<decltype(tracer.global_policy())>{tracer.global_policy()},
+            take);
+        break;
+    case which::rare:
+        out.stats = tracer.template trace_pass<photon::photon_t>(photon::photon_kind::global, 1000,
+                                                                 rare_records<decltype(tracer.global_policy())>{tracer.global_policy()}, take);
+        break;
+    case which::never:
+        out.stats = tracer.template trace_pass<photon::photon_t>(photon::photon_kind::global, 1000, never_records{}, take);
+        break;
+    }
+    return out;
+}
+
+} // namespace
+
+TEMPLATE_TEST_CASE("a pass shared by 1, 2, 3 processes is the one-process pass, bit for bit", "[emission][sharing]",
+                   photon::spec_bundle, photon::physical_bundle) {
+    for (const bool two_lights : {false, true}) {
+        const scene_t s = two_lights ? airball_two_lights() : airball();
+        for (const which w : {which::every_hit, which::rare, which::never}) {
+            for (const std::size_t batch : {std::size_t(0), std::size_t(7), std::size_t(1000)}) {
+                const pass alone = run<TestType>(s, w, 1, batch, nullptr);
+                // The regimes under test.
+                if (w == which::every_hit) {
+                    REQUIRE(alone.stats.stored == 4001);
+                    REQUIRE_FALSE(alone.stats.gave_up);
+                } else {
+                    REQUIRE(alone.stats.gave_up);
+                }
+                for (const unsigned ranks : {1u, 2u, 3u}) {
+                    for (const unsigned threads : {1u, 2u}) {
+                        INFO("lights " << s.lights().size() << ", policy " << int(w) << ", batch " << batch << ", "
+                                       << ranks << " ranks x " << threads << " threads, seed 5");
+                        photon::test::memory_group group(ranks, threads);
+                        std::vector<pass> got(ranks);
+                        const auto errors = group.run([&](unsigned r) {
+                            got[r] = run<TestType>(s, w, threads, batch, &group.at(r));
+                        });
+                        for (unsigned r = 0; r < ranks; ++r) {
+                            INFO("rank " << r);
+                            REQUIRE_FALSE(errors[r]);
+                            CHECK(same_records(got[r].records, alone.records));
+                            CHECK(got[r].emitted == alone.emitted);
+                            check_same_stats(got[r].stats, alone.stats);
+                        }
+                        // What was sent covers at least every emitted photon's outcome (4 bytes)
+                        // and every taken record once.
+                        std::size_t sent = 0;
+                        for (unsigned r = 0; r < ranks; ++r) sent += group.sent(r);
+                        CHECK(sent >= 4 * alone.stats.emitted + sizeof(photon::photon_t) * alone.records.size());
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST_CASE("Jensen's maps shared by 2 and 3 processes are one process's deposits", "[emission][sharing]") {
+    const scene_t& s = airball();
+    const photon::jensen_tracer alone_tracer(s, {.seed = 9, .threads = 1});
+    const auto caustic = alone_tracer.shoot_caustic(3000);
+    const auto global = alone_tracer.shoot_global(5000);
+    REQUIRE(global.deposits.size() == 5000);
+    for (const unsigned ranks : {2u, 3u}) {
+        INFO(ranks << " ranks, seed 9");
+        photon::test::memory_group group(ranks, 1);
+        std::vector<photon::jensen_result> c(ranks), g(ranks);
+        const auto errors = group.run([&](unsigned r) {
+            const photon::jensen_tracer tracer(s, {.seed = 9, .threads = 1, .sharing = &group.at(r)});
+            c[r] = tracer.shoot_caustic(3000);
+            g[r] = tracer.shoot_global(5000);
+        });
+        for (unsigned r = 0; r < ranks; ++r) {
+            REQUIRE_FALSE(errors[r]);
+            CHECK(same_records(c[r].deposits, caustic.deposits));
+            CHECK(same_records(g[r].deposits, global.deposits));
+            check_same_stats(c[r].stats, caustic.stats);
+            check_same_stats(g[r].stats, global.stats);
+        }
+    }
+}
+
+TEST_CASE("a process that throws makes every process throw its message", "[emission][sharing]") {
+    const scene_t& s = airball();
+    for (const unsigned ranks : {2u, 3u}) {
+        for (unsigned bad = 0; bad < ranks; ++bad) {
+            INFO(ranks << " ranks, rank " << bad << " throws");
+            photon::test::memory_group group(ranks, 1);
+            const auto errors = group.run([&](unsigned r) {
+                photon::photon_tracer<scene_t> tracer(
+                    s, {.threads = 1, .streams = photon::stream_mode::keyed, .sharing = &group.at(r)});
+                (void)tracer.template trace_pass<photon::photon_t>(
+                    photon::photon_kind::global, 1000, throws_when{r == bad},
+                    [](std::size_t, std::vector<photon::photon_t>&, std::uint64_t) {});
+            });
+            for (unsigned r = 0; r < ranks; ++r) {
+                INFO("rank " << r);
+                REQUIRE(errors[r]);
+                try {
+                    std::rethrow_exception(errors[r]);
+                } catch (const photon::sharing_failure& e) {
+                    CHECK(r != bad); // the others learn of it ...
+                    CHECK(e.rank == bad);
+                    CHECK_THAT(e.what(), Catch::Contains("injected failure on this rank"));
+                } catch (const std::domain_error& e) {
+                    CHECK(r == bad); // ... the one that failed rethrows its own exception
+                    CHECK_THAT(e.what(), Catch::Contains("injected failure on this rank"));
+                }
+            }
+        }
+    }
+}
