@@ -8,6 +8,7 @@ option(PHOTON_BUILD_EXAMPLES "Build the example programs" ${PHOTON_IS_TOP_LEVEL}
 option(PHOTON_BUILD_BENCH "Build the benchmarks" ${PHOTON_IS_TOP_LEVEL})
 option(PHOTON_WITH_OPENMESH "Build the OpenMesh extension (photon::openmesh)" ON)
 option(PHOTON_WITH_OPENEXR "Build the OpenEXR image writer (photon::openexr) when OpenEXR is found" ON)
+option(PHOTON_WITH_MPI "Build the MPI extension (photon::mpi) and the MPI programs when MPI is found" ON)
 option(PHOTON_WITH_CGAL "Build the CGAL exact-oracle tests and photon-check" ON)
 option(PHOTON_SANITIZE "Build our own code with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -31,7 +32,7 @@ target_link_libraries(photon INTERFACE glm::glm)
 
 set(photon_install_targets photon)
 install(DIRECTORY include/photon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        PATTERN "mesh" EXCLUDE)
+        PATTERN "mesh" EXCLUDE PATTERN "mpi" EXCLUDE)
 
 # ---- the OpenMesh extension ------------------------------------------------------------------------
 if(PHOTON_WITH_OPENMESH)
@@ -79,6 +80,25 @@ if(PHOTON_WITH_OPENEXR)
   else()
     message(STATUS "photon: OpenEXR not found, photon::openexr is not built (photon-render writes PFM)")
     set(PHOTON_WITH_OPENEXR OFF)
+  endif()
+endif()
+
+# ---- the MPI extension (photon::mpi, photon/mpi/): ranks share photon passes ---------------------
+# Never required: without MPI (or with -DPHOTON_WITH_MPI=OFF) everything else builds, and no other
+# header or program includes or links MPI.
+if(PHOTON_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_library(photon_mpi INTERFACE)
+    add_library(photon::mpi ALIAS photon_mpi)
+    set_target_properties(photon_mpi PROPERTIES EXPORT_NAME mpi)
+    target_link_libraries(photon_mpi INTERFACE photon MPI::MPI_CXX)
+    install(DIRECTORY include/photon/mpi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/photon)
+    list(APPEND photon_install_targets photon_mpi)
+    message(STATUS "photon: MPI ${MPI_CXX_VERSION} found, photon::mpi is built (mpiexec: ${MPIEXEC_EXECUTABLE})")
+  else()
+    message(STATUS "photon: MPI not found, photon::mpi is not built")
+    set(PHOTON_WITH_MPI OFF)
   endif()
 endif()
 

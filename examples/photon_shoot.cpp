@@ -7,6 +7,9 @@
 // --policy jensen writes Jensen's photon maps instead: DIR/{caustic,global}-map.txt and .png.
 // --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
 // on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
+// photon-shoot-mpi is this program built with photon::mpi: under `mpirun -n R` the ranks share
+// every keyed batch (trace/batch_sharing.hpp) and rank 0 alone writes, after every rank succeeded:
+// the same bytes as one process (examples/cluster.hpp).
 #include <photon/core/progress.hpp>
 #include <photon/io/deposit_file.hpp>
 #include <photon/io/output_folder.hpp>
@@ -16,9 +19,13 @@
 #include <photon/trace/jensen.hpp>
 
 #include "arguments.hpp"
+#include "cluster.hpp"
 #include "png.hpp"
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
+#endif
+#ifdef PHOTON_SHOOT_WITH_MPI
+#include "mpi_cluster.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
@@ -79,7 +86,7 @@ void print_stats(const photon::pass_stats& s, double seconds) {
 }
 
 template <class Bundle>
-int run(const scene_type& scene, const settings& how) {
+int run(const scene_type& scene, const settings& how, photon::examples::cluster& processes) {
     using clock = std::chrono::steady_clock;
     const photon::stream_mode streams = how.streams == "keyed"        ? photon::stream_mode::keyed
                                         : how.streams == "sequential" ? photon::stream_mode::sequential
@@ -94,7 +101,13 @@ int run(const scene_type& scene, const settings& how) {
                 .progress = [&bar](const photon::progress_report& r) {
                     bar.update(r.kind == photon::photon_kind::caustic ? "caustic" : "global",
                                r.requested > 0 ? double(r.stored) / double(r.requested) : 1.0);
-                }});
+                },
+                .sharing = processes.sharing(how.threads == 0 ? photon::hardware_threads() : how.threads)});
+    if (processes.ranks() > 1)
+        std::printf("processes: %u ranks%s\n", processes.ranks(),
+                    tracer.streams() == photon::stream_mode::keyed
+                        ? " share every batch of photons"
+                        : " each trace every photon (sequential streams cannot be shared: --streams keyed shares them)");
     if (tracer.streams() == photon::stream_mode::sequential) {
         std::printf("random streams: sequential, one srand(%llu) sequence as in the assignment, on 1 thread%s\n",
                     static_cast<unsigned long long>(how.seed),
@@ -123,6 +136,7 @@ int run(const scene_type& scene, const settings& how) {
     // Photon files and pictures, made in parallel (output_plan: each job into its own buffer,
     // the bytes independent of the threads) and put in place all or nothing. The pictures are the
     // longest jobs: added first, so the photon files' chunks fill in around them.
+    processes.root_writes([&] { // every rank has succeeded: rank 0 writes
     start = clock::now();
     const std::filesystem::path dir(how.out);
     std::filesystem::create_directories(dir);
@@ -165,16 +179,21 @@ int run(const scene_type& scene, const settings& how) {
     const char* written = how.format == "txt" ? ".txt" : how.format == "ply" ? ".ply" : ".txt, .ply";
     std::printf("wrote %s/{caustic,global,photons}%s and .png in %.2f s on %u thread%s\n", how.out.c_str(), written,
                 write_seconds, output_threads, output_threads == 1 ? "" : "s");
+    });
     return 0;
 }
 
 /// --policy jensen: the physical pass by the BSDF, Jensen's two photon maps (trace/jensen.hpp)
 /// written as deposit files DIR/{caustic,global}-map.txt, and their deposits drawn through the
 /// camera as DIR/{caustic,global}-map.png. --caustic and --global count deposits.
-int run_jensen(const scene_type& scene, const settings& how) {
+int run_jensen(const scene_type& scene, const settings& how, photon::examples::cluster& processes) {
     using clock = std::chrono::steady_clock;
     for (const auto& w : photon::energy_warnings(scene.materials())) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    const photon::jensen_tracer tracer(scene, {.seed = how.seed, .max_bounce = how.max_bounce, .threads = how.threads});
+    const photon::jensen_tracer tracer(
+        scene, {.seed = how.seed,
+                .max_bounce = how.max_bounce,
+                .threads = how.threads,
+                .sharing = processes.sharing(how.threads == 0 ? photon::hardware_threads() : how.threads)});
     std::printf("random streams: keyed by (seed %llu, light, photon index), on %u thread%s: the same maps for any "
                 "--threads\n",
                 static_cast<unsigned long long>(how.seed), how.threads == 0 ? photon::hardware_threads() : how.threads,
@@ -204,6 +223,7 @@ int run_jensen(const scene_type& scene, const settings& how) {
         std::printf("\n");
         if (s.gave_up) std::printf("%-8s warning: %s\n", "", s.note.c_str());
     }
+    processes.root_writes([&] { // every rank has succeeded: rank 0 writes
     const std::filesystem::path dir(how.out);
     std::filesystem::create_directories(dir);
     photon::output_files files;
@@ -220,6 +240,7 @@ int run_jensen(const scene_type& scene, const settings& how) {
     }
     files.commit();
     std::printf("wrote %s/{caustic,global}-map.txt and .png\n", how.out.c_str());
+    });
     return 0;
 }
 
@@ -227,6 +248,12 @@ int run_jensen(const scene_type& scene, const settings& how) {
 
 
 int main(int argc, char** argv) {
+#ifdef PHOTON_SHOOT_WITH_MPI
+    const photon::mpi::environment mpi(argc, argv);
+    photon::examples::mpi_cluster processes(mpi, "photon-shoot");
+#else
+    photon::examples::local_cluster processes("photon-shoot");
+#endif
     settings how;
     CLI::App app{"Shoots caustic and global photons through a scene (the photon pass of the "
                  "photon-mapping assignment) and writes photon files and pictures."};
@@ -272,11 +299,10 @@ int main(int argc, char** argv) {
         return status == 0 ? 0 : 2;
     }
     // The output folder before any work: a bad --out is an argument error, not a failed run.
-    if (const auto problem = photon::output_folder_problem(how.out)) {
-        std::fprintf(stderr, "photon-shoot: --out: %s\n", problem->c_str());
-        return 2;
-    }
-    const auto made = photon::missing_folders(how.out); // removed again if the run fails
+    // (Every rank asks, so that a rank that is refused meets the others at their next collective.)
+    if (const auto problem = photon::output_folder_problem(how.out)) return processes.fail(2, "--out: " + *problem);
+    // Removed again if the run fails; only rank 0 makes folders.
+    const auto made = processes.root() ? photon::missing_folders(how.out) : std::vector<std::filesystem::path>{};
 
     // Jensen's paths end by Russian roulette: the spec's 5-bounce cut would drop power.
     if (how.policy == "jensen" && app.count("--max-bounce") == 0) how.max_bounce = 50;
@@ -289,16 +315,17 @@ int main(int argc, char** argv) {
 #endif
         if (scene.lights().empty())
             throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: there is nothing to shoot");
-        if (how.policy == "jensen") return run_jensen(scene, how);
-        return how.policy == "spec" ? run<photon::spec_bundle>(scene, how)
-                                    : run<photon::physical_bundle>(scene, how);
+        if (how.policy == "jensen") return run_jensen(scene, how, processes);
+        return how.policy == "spec" ? run<photon::spec_bundle>(scene, how, processes)
+                                    : run<photon::physical_bundle>(scene, how, processes);
+    } catch (const photon::sharing_failure& e) { // another rank failed (or this one, told back)
+        photon::remove_empty_folders(made);
+        return processes.failed(e);
     } catch (const photon::parse_error& e) {
-        std::fprintf(stderr, "photon-shoot: %s\n", e.what());
         photon::remove_empty_folders(made);
-        return 2;
+        return processes.fail(2, e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "photon-shoot: %s\n", e.what());
         photon::remove_empty_folders(made);
-        return 1;
+        return processes.fail(1, e.what());
     }
 }

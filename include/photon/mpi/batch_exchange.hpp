@@ -1,0 +1,71 @@
+#pragma once
+/// \file
+/// `photon::mpi::batch_exchange`: the `batch_sharing` of MPI ranks (trace/batch_sharing.hpp): each
+/// batch's bytes go to every rank (allgather: every rank then has every record, so every rank can
+/// build the same photon maps; photon-shoot's output is then rank 0's copy). It counts the bytes
+/// and photons' outcomes it sent, for the scaling figures.
+#include <photon/mpi/collective.hpp>
+#include <photon/mpi/environment.hpp>
+#include <photon/trace/batch_sharing.hpp>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace photon::mpi {
+
+/// The ranks of `comm` sharing photon passes; `threads` is this rank's thread count (the
+/// constructor is a collective: it adds up every rank's).
+class batch_exchange final : public batch_sharing {
+public:
+    batch_exchange(MPI_Comm comm, unsigned threads) : comm_(comm) {
+        int rank = 0, ranks = 1;
+        MPI_Comm_rank(comm, &rank);
+        MPI_Comm_size(comm, &ranks);
+        rank_ = unsigned(rank);
+        ranks_ = unsigned(ranks);
+        // The workers every rank agrees on, in a status round (so a failed rank is met here too).
+        const std::uint32_t mine = threads == 0 ? 1 : threads;
+        std::vector<std::byte> all;
+        std::vector<std::size_t> sizes;
+        status_round(comm, 0, std::as_bytes(std::span(&mine, 1)), all, sizes);
+        std::uint64_t sum = 0;
+        for (std::size_t r = 0; r < sizes.size(); ++r) {
+            std::uint32_t t = 0;
+            std::memcpy(&t, all.data() + 4 * r, 4);
+            sum += t;
+        }
+        workers_ = static_cast<unsigned>(std::min<std::uint64_t>(sum, 1u << 20));
+    }
+
+    [[nodiscard]] unsigned rank() const noexcept override { return rank_; }
+    [[nodiscard]] unsigned ranks() const noexcept override { return ranks_; }
+    [[nodiscard]] unsigned workers() const noexcept override { return workers_; }
+
+    void all_gather(std::span<const std::byte> mine, std::string_view failure, std::vector<std::byte>& all,
+                    std::vector<std::size_t>& sizes) override {
+        if (!failure.empty()) fail(comm_, 1, failure);
+        sent_ += mine.size();
+        ++rounds_;
+        status_round(comm_, 0, mine, all, sizes);
+    }
+
+    /// Bytes this rank has sent in batches so far.
+    [[nodiscard]] std::uint64_t bytes_sent() const noexcept { return sent_; }
+    /// Batches exchanged so far.
+    [[nodiscard]] std::uint64_t rounds() const noexcept { return rounds_; }
+
+private:
+    MPI_Comm comm_;
+    unsigned rank_ = 0, ranks_ = 1, workers_ = 1;
+    std::uint64_t sent_ = 0, rounds_ = 0;
+};
+
+} // namespace photon::mpi
