@@ -9,6 +9,11 @@
 // progress bar on a terminal.
 // Every argument is checked before any work; nothing is written on failure and never half a file
 // (io/output_files.hpp). Exit status: 0 done, 2 bad scene or argument, 1 any other failure.
+// photon-render-mpi is this program built with photon::mpi: under `mpirun -n R`, --method
+// photon-map shares the photon passes among the ranks (trace/batch_sharing.hpp; every rank builds
+// the same maps), each rank renders its share of the rows, rank 0 gathers them in row order and
+// alone writes, after every rank succeeded: the same image bits as one process (examples/cluster.hpp).
+// --method light-trace and sppm are not shared yet: every rank computes the whole image, rank 0 writes.
 #include <photon/core/progress.hpp>
 #include <photon/io/hdr_image.hpp>
 #include <photon/io/output_files.hpp>
@@ -18,15 +23,20 @@
 #include <photon/render/sppm.hpp>
 #ifdef PHOTON_RENDER_WITH_OPENEXR
 #include <photon/io/exr_image.hpp>
+#endif
 
 #include "arguments.hpp"
+#include "cluster.hpp"
 #include "png.hpp"
+#ifdef PHOTON_RENDER_WITH_MPI
+#include "mpi_cluster.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
 #include <stb_image_write.h>
 
 #include <chrono>
+#include <tuple>
 #include <limits>
 #include <algorithm>
 #include <csignal>
@@ -94,6 +104,12 @@ double seconds_since(clock_type::time_point start) {
 } // namespace
 
 int main(int argc, char** argv) {
+#ifdef PHOTON_RENDER_WITH_MPI
+    const photon::mpi::environment mpi(argc, argv);
+    photon::examples::mpi_cluster processes(mpi, "photon-render");
+#else
+    photon::examples::local_cluster processes("photon-render");
+#endif
     settings how;
     CLI::App app{"Renders a scene from Jensen's photon maps and writes a linear HDR image (EXR or PFM) and a PNG."};
     app.add_option("scene", how.scene, "scene file (e.g. scenes/cornell-glass.txt)")->required();
@@ -212,8 +228,10 @@ int main(int argc, char** argv) {
         if (!scene.view()) std::printf("note: the scene has no camera; using the default one\n");
         const photon::camera view = photon::film_camera(scene.view().value_or(photon::camera{}), how.shared);
         if (auto bad = photon::check(how.shared, view)) throw bad_argument(*bad);
-        check_writable(hdr_path, "--out");
-        check_writable(png_path, "--out (its .png)");
+        if (processes.root()) { // only the writer probes (the ranks would race on one probe file)
+            check_writable(hdr_path, "--out");
+            check_writable(png_path, "--out (its .png)");
+        }
         std::printf("scene    %s read in %.3f s; film %d x %d, %d %s a pixel, %u thread%s, seed %llu\n",
                     how.scene.c_str(), seconds_since(start), view.width, view.height,
                     how.method == "sppm" ? 1 : how.shared.samples_per_pixel,
@@ -253,14 +271,14 @@ int main(int argc, char** argv) {
                 std::snprintf(label, sizeof label, "sppm %d/%d, %.3g s/it", done, how.sppm.iterations, per);
                 bar.update(label, double(done) / how.sppm.iterations);
                 if (how.checkpoint > 0 && done % how.checkpoint == 0 && done < how.sppm.iterations) {
-                    write_image(renderer.image(), stops_used);
+                    if (processes.root()) write_image(renderer.image(), stops_used);
                     written = done;
                 }
             }
             bar.finish();
             const int done = renderer.iterations_done();
             const double total = seconds_since(start);
-            if (done > 0 && written != done) write_image(renderer.image(), stops_used);
+            if (done > 0 && written != done && processes.root()) write_image(renderer.image(), stops_used);
             const photon::dvec3 mean = renderer.image().mean();
             std::printf("render   sppm %d iteration%s in %.3f s (%.3g s an iteration)%s\n", done, done == 1 ? "" : "s", total,
                         done > 0 ? total / done : 0.0, interrupted ? "; interrupted" : "");
@@ -293,6 +311,7 @@ int main(int argc, char** argv) {
         } else {
             // ---- photon maps ----
             start = clock_type::now();
+            how.shared.sharing = processes.sharing(how.shared.threads == 0 ? photon::hardware_threads() : how.shared.threads);
             const photon::render_maps maps = photon::build_render_maps(scene, how.map, how.shared);
             for (const photon::pass_stats* s : {&maps.caustic_stats, &maps.global_stats}) {
                 const char* kind = s->kind == photon::photon_kind::caustic ? "caustic" : "global";
@@ -309,7 +328,9 @@ int main(int argc, char** argv) {
             start = clock_type::now();
             photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
             how.shared.progress = [&bar](double fraction) { bar.update("render", fraction); };
+            std::tie(how.shared.first_row, how.shared.rows) = processes.rows(view.height); // this rank's rows
             film = photon::photon_map_renderer(scene, maps, how.map).render(view, how.shared);
+            processes.gather_rows(film); // rank 0's film gets every rank's rows, in row order
             bar.finish();
             std::printf("render   %s in %.3f s\n",
                         how.map.gather_rays == 0 ? "preview (global map at the hit)"
@@ -317,32 +338,33 @@ int main(int argc, char** argv) {
                         seconds_since(start));
         }
 
-        // ---- write, all or nothing ----
-        start = clock_type::now();
-        const photon::hdr_image image{film.width(), film.height(), film.pixels()};
-        if (auto_exposure) stops = photon::auto_exposure(image);
-        photon::output_files files;
+        // ---- write, all or nothing: rank 0, once every rank has succeeded ----
+        processes.root_writes([&] {
+            start = clock_type::now();
+            const photon::hdr_image image{film.width(), film.height(), film.pixels()};
+            if (auto_exposure) stops = photon::auto_exposure(image);
+            photon::output_files files;
 #ifdef PHOTON_RENDER_WITH_OPENEXR
-        files.write(hdr_path, extension == ".exr" ? photon::exr_bytes(image) : photon::pfm_bytes(image));
+            files.write(hdr_path, extension == ".exr" ? photon::exr_bytes(image) : photon::pfm_bytes(image));
 #else
-        files.write(hdr_path, photon::pfm_bytes(image));
+            files.write(hdr_path, photon::pfm_bytes(image));
 #endif
-        files.write(png_path, photon::examples::png_bytes(photon::tone_map(image, stops)));
-        files.commit();
-        const photon::dvec3 mean = film.mean();
-        std::printf("wrote    %s (linear radiance, W sr^-1 m^-2; mean %.6g %.6g %.6g) and %s (exposure %+.3g stops%s, "
-                    "sRGB) in %.3f s\n",
-                    hdr_path.string().c_str(), mean.x, mean.y, mean.z, png_path.string().c_str(), stops,
-                    auto_exposure ? ", auto" : "", seconds_since(start));
+            files.write(png_path, photon::examples::png_bytes(photon::tone_map(image, stops)));
+            files.commit();
+            const photon::dvec3 mean = film.mean();
+            std::printf("wrote    %s (linear radiance, W sr^-1 m^-2; mean %.6g %.6g %.6g) and %s (exposure %+.3g stops%s, "
+                        "sRGB) in %.3f s\n",
+                        hdr_path.string().c_str(), mean.x, mean.y, mean.z, png_path.string().c_str(), stops,
+                        auto_exposure ? ", auto" : "", seconds_since(start));
+        });
         return 0;
+    } catch (const photon::sharing_failure& e) { // another rank failed (or this one, told back)
+        return processes.failed(e);
     } catch (const bad_argument& e) {
-        std::fprintf(stderr, "photon-render: %s\n", e.what());
-        return 2;
+        return processes.fail(2, e.what());
     } catch (const photon::parse_error& e) {
-        std::fprintf(stderr, "photon-render: %s\n", e.what());
-        return 2;
+        return processes.fail(2, e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "photon-render: %s\n", e.what());
-        return 1;
+        return processes.fail(1, e.what());
     }
 }

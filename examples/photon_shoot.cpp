@@ -137,48 +137,48 @@ int run(const scene_type& scene, const settings& how, photon::examples::cluster&
     // the bytes independent of the threads) and put in place all or nothing. The pictures are the
     // longest jobs: added first, so the photon files' chunks fill in around them.
     processes.root_writes([&] { // every rank has succeeded: rank 0 writes
-    start = clock::now();
-    const std::filesystem::path dir(how.out);
-    std::filesystem::create_directories(dir);
-    const unsigned output_threads = how.threads == 0 ? photon::hardware_threads() : how.threads;
-    if (!scene.view()) std::printf("note: the scene has no camera; the pictures use the default one\n");
-    const photon::camera view = scene.view().value_or(photon::camera{});
-    std::vector<photon::dvec3> colours;
-    for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
-    // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
-    // both kinds, caustic photons in gold so the focus stands out.
-    const auto by_surface = [&](const photon::photon_t& p) {
-        return p.surface() < colours.size() ? colours[p.surface()] : photon::dvec3(1.0);
-    };
-    const auto gold = [](const photon::photon_t&) { return photon::dvec3(1.0, 0.8, 0.25); };
-    photon::output_plan plan;
-    const auto picture = [&](const std::string& name, bool with_global, bool with_caustic) {
-        const auto id = plan.add_piece([&, with_global, with_caustic](photon::output_piece& piece) {
-            photon::photon_picture image(view);
-            if (with_global) image.add_all(global.photons, by_surface);
-            if (with_caustic && with_global) image.add_all(caustic.photons, gold);
-            else if (with_caustic) image.add_all(caustic.photons, by_surface);
-            photon::examples::append_png(image.render(), piece);
-        });
-        plan.add_file(dir / (name + ".png"), {id});
-    };
-    picture("photons", true, true);
-    picture("caustic", false, true);
-    picture("global", true, false);
-    photon::add_photon_files(plan, dir, caustic.photons, global.photons,
-                             {.text = how.format != "ply",
-                              .ply = how.format != "txt",
-                              .comments = {"photon-shoot " + how.scene + ", seed " + std::to_string(how.seed) +
-                                           ", policy " + how.policy + ", " +
-                                           (tracer.streams() == photon::stream_mode::keyed ? "keyed" : "sequential") +
-                                           " streams, max bounce " + std::to_string(how.max_bounce)}});
-    photon::output_files files;
-    plan.run(files, output_threads);
-    files.commit();
-    const double write_seconds = std::chrono::duration<double>(clock::now() - start).count();
-    const char* written = how.format == "txt" ? ".txt" : how.format == "ply" ? ".ply" : ".txt, .ply";
-    std::printf("wrote %s/{caustic,global,photons}%s and .png in %.2f s on %u thread%s\n", how.out.c_str(), written,
-                write_seconds, output_threads, output_threads == 1 ? "" : "s");
+        start = clock::now();
+        const std::filesystem::path dir(how.out);
+        std::filesystem::create_directories(dir);
+        const unsigned output_threads = how.threads == 0 ? photon::hardware_threads() : how.threads;
+        if (!scene.view()) std::printf("note: the scene has no camera; the pictures use the default one\n");
+        const photon::camera view = scene.view().value_or(photon::camera{});
+        std::vector<photon::dvec3> colours;
+        for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
+        // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
+        // both kinds, caustic photons in gold so the focus stands out.
+        const auto by_surface = [&](const photon::photon_t& p) {
+            return p.surface() < colours.size() ? colours[p.surface()] : photon::dvec3(1.0);
+        };
+        const auto gold = [](const photon::photon_t&) { return photon::dvec3(1.0, 0.8, 0.25); };
+        photon::output_plan plan;
+        const auto picture = [&](const std::string& name, bool with_global, bool with_caustic) {
+            const auto id = plan.add_piece([&, with_global, with_caustic](photon::output_piece& piece) {
+                photon::photon_picture image(view);
+                if (with_global) image.add_all(global.photons, by_surface);
+                if (with_caustic && with_global) image.add_all(caustic.photons, gold);
+                else if (with_caustic) image.add_all(caustic.photons, by_surface);
+                photon::examples::append_png(image.render(), piece);
+            });
+            plan.add_file(dir / (name + ".png"), {id});
+        };
+        picture("photons", true, true);
+        picture("caustic", false, true);
+        picture("global", true, false);
+        photon::add_photon_files(plan, dir, caustic.photons, global.photons,
+                                 {.text = how.format != "ply",
+                                  .ply = how.format != "txt",
+                                  .comments = {"photon-shoot " + how.scene + ", seed " + std::to_string(how.seed) +
+                                               ", policy " + how.policy + ", " +
+                                               (tracer.streams() == photon::stream_mode::keyed ? "keyed" : "sequential") +
+                                               " streams, max bounce " + std::to_string(how.max_bounce)}});
+        photon::output_files files;
+        plan.run(files, output_threads);
+        files.commit();
+        const double write_seconds = std::chrono::duration<double>(clock::now() - start).count();
+        const char* written = how.format == "txt" ? ".txt" : how.format == "ply" ? ".ply" : ".txt, .ply";
+        std::printf("wrote %s/{caustic,global,photons}%s and .png in %.2f s on %u thread%s\n", how.out.c_str(), written,
+                    write_seconds, output_threads, output_threads == 1 ? "" : "s");
     });
     return 0;
 }
@@ -224,22 +224,22 @@ int run_jensen(const scene_type& scene, const settings& how, photon::examples::c
         if (s.gave_up) std::printf("%-8s warning: %s\n", "", s.note.c_str());
     }
     processes.root_writes([&] { // every rank has succeeded: rank 0 writes
-    const std::filesystem::path dir(how.out);
-    std::filesystem::create_directories(dir);
-    photon::output_files files;
-    const photon::camera view = scene.view().value_or(photon::camera{});
-    std::vector<photon::dvec3> colours;
-    for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
-    const char* names[] = {"caustic-map", "global-map"};
-    for (std::size_t k = 0; k < 2; ++k) {
-        files.write(dir / (std::string(names[k]) + ".txt"), photon::deposit_text(maps[k].deposits));
-        photon::photon_picture picture(view);
-        for (const auto& d : maps[k].deposits)
-            picture.add(d.position, d.surface < colours.size() ? colours[d.surface] : photon::dvec3(1.0));
-        files.write(dir / (std::string(names[k]) + ".png"), photon::examples::png_bytes(picture.render()));
-    }
-    files.commit();
-    std::printf("wrote %s/{caustic,global}-map.txt and .png\n", how.out.c_str());
+        const std::filesystem::path dir(how.out);
+        std::filesystem::create_directories(dir);
+        photon::output_files files;
+        const photon::camera view = scene.view().value_or(photon::camera{});
+        std::vector<photon::dvec3> colours;
+        for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
+        const char* names[] = {"caustic-map", "global-map"};
+        for (std::size_t k = 0; k < 2; ++k) {
+            files.write(dir / (std::string(names[k]) + ".txt"), photon::deposit_text(maps[k].deposits));
+            photon::photon_picture picture(view);
+            for (const auto& d : maps[k].deposits)
+                picture.add(d.position, d.surface < colours.size() ? colours[d.surface] : photon::dvec3(1.0));
+            files.write(dir / (std::string(names[k]) + ".png"), photon::examples::png_bytes(picture.render()));
+        }
+        files.commit();
+        std::printf("wrote %s/{caustic,global}-map.txt and .png\n", how.out.c_str());
     });
     return 0;
 }
