@@ -4,7 +4,7 @@
 // pass_stats (every count, the give-up flag and note), for passes stopped by the "N stored" rule
 // in the middle of a batch (several records a path: the last path is cut), by the give-up bound
 // (no record) and by the cap (rare records); and a process that throws makes every process throw
-// its message. The oracle is the one-process run, itself checked against a by-hand replay in
+// its message (all throw the same sharing_failure). The oracle is the one-process run, itself checked against a by-hand replay in
 // emission_test.cpp.
 #include "airball.hpp"
 #include "../support/memory_sharing.hpp"
@@ -236,15 +236,15 @@ TEST_CASE("a process that throws makes every process throw its message", "[emiss
             for (unsigned r = 0; r < ranks; ++r) {
                 INFO("rank " << r);
                 REQUIRE(errors[r]);
+                // Every rank, the failed one too, leaves by the same sharing_failure (the failed
+                // one has told the others: it must not report again in a collective of its own).
                 try {
                     std::rethrow_exception(errors[r]);
                 } catch (const photon::sharing_failure& e) {
-                    CHECK(r != bad); // the others learn of it ...
                     CHECK(e.rank == bad);
                     CHECK_THAT(e.what(), Catch::Contains("injected failure on this rank"));
-                } catch (const std::domain_error& e) {
-                    CHECK(r == bad); // ... the one that failed rethrows its own exception
-                    CHECK_THAT(e.what(), Catch::Contains("injected failure on this rank"));
+                } catch (...) {
+                    FAIL("rank " << r << " did not throw photon::sharing_failure");
                 }
             }
         }

@@ -12,7 +12,8 @@
 ///   gets every process's bytes back in rank order; so every process runs the same take loop over
 ///   the same outcomes, reaches the same stop and has the same records and `pass_stats`;
 /// - a process whose tracing threw passes a non-empty `failure` instead: `all_gather` then throws
-///   `sharing_failure` on every process (the one that failed rethrows its own exception);
+///   `sharing_failure` on every process, the failed one too (it has told the others: it must not
+///   report its failure again in another collective);
 /// - `workers()` is the same number on every process: batch sizes are chosen from it, never from
 ///   a process's own thread count (a batch size changes nothing but speed, but all must agree).
 #include <cstddef>

@@ -38,7 +38,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <exception>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -105,7 +104,6 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     const auto index_of = [&](std::size_t c) { return std::min(ends.size(), c * chunk); };
     const std::size_t c0 = share_begin(chunks, rank, ranks), c1 = share_begin(chunks, rank + 1, ranks);
     std::string failure;
-    std::exception_ptr thrown;
     buffers.mine.clear();
     try {
         const std::size_t base = index_of(c0);
@@ -127,19 +125,15 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
             at += kept[c].size() * sizeof(Record);
         }
     } catch (const std::exception& e) {
-        thrown = std::current_exception();
         failure = e.what();
         if (failure.empty()) failure = "unknown failure";
     } catch (...) {
-        thrown = std::current_exception();
         failure = "unknown failure";
     }
-    try {
-        sharing.all_gather(buffers.mine, failure, buffers.all, buffers.sizes);
-    } catch (...) {
-        if (thrown) std::rethrow_exception(thrown); // the process that failed reports its own exception
-        throw;
-    }
+    // A failure is told to every process here, and every process (this one too) leaves by the
+    // same sharing_failure: none may go on to another collective the others will not reach.
+    sharing.all_gather(buffers.mine, failure, buffers.all, buffers.sizes);
+    if (!failure.empty()) throw sharing_failure(rank, failure); // for a sharing that did not throw
     // Every other process's chunks, from its bytes.
     const std::byte* from = buffers.all.data();
     for (unsigned r = 0; r < ranks; ++r) {

@@ -1,0 +1,60 @@
+# Under mpirun (only where photon::mpi is): one process's output against R = 1, 2, 3 ranks
+# (--oversubscribe; --allow-run-as-root as root), byte for byte, and a rank that fails.
+# Under ASan, Open MPI's own leaks at exit are suppressed (lsan.supp), nothing of ours.
+add_executable(failing_rank failing_rank.cpp)
+target_link_libraries(failing_rank PRIVATE photon::mpi photon_warnings)
+target_include_directories(failing_rank PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+target_compile_definitions(failing_rank PRIVATE PHOTON_SCENES_DIR="${PHOTON_SCENES_DIR}")
+
+set(mpi_test_environment "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+# photon_mpi_same(NAME RANKS PLAIN PARALLEL ARGS...): the same output files, byte for byte.
+function(photon_mpi_same name ranks plain parallel)
+  string(REPLACE ";" "\\;" args "${ARGN}")
+  add_test(NAME mpi.${name}
+           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=${ranks} -DPLAIN=$<TARGET_FILE:${plain}>
+                   -DPARALLEL=$<TARGET_FILE:${parallel}> -DWORK=${work}/${name} -DARGS=${args}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/same_output.cmake)
+  set_tests_properties(mpi.${name} PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
+endfunction()
+
+set(scenes ${PHOTON_SCENES_DIR})
+if(TARGET photon-shoot-mpi)
+  # keyed streams, photon files (text and PLY) and the three pictures; hybrid: 2 threads a rank
+  foreach(ranks 1 2 3)
+    photon_mpi_same(shoot.n${ranks} ${ranks} photon-shoot photon-shoot-mpi ${scenes}/glass-over-floor.txt
+                    --streams keyed --threads 1 --caustic 20000 --global 20000 --format both --no-progress
+                    --out @OUT@)
+  endforeach()
+  photon_mpi_same(shoot.n2.threads2 2 photon-shoot photon-shoot-mpi ${scenes}/airball.txt
+                  --streams keyed --threads 2 --caustic 20000 --global 20000 --no-progress --out @OUT@)
+  photon_mpi_same(shoot.jensen.n3 3 photon-shoot photon-shoot-mpi ${scenes}/cornell-glass.txt
+                  --policy jensen --threads 1 --caustic 5000 --global 10000 --no-progress --out @OUT@)
+endif()
+if(TARGET photon-render-mpi)
+  # the photon-map image (PFM and PNG bits), 64 x 48
+  foreach(ranks 1 2 3)
+    photon_mpi_same(render.n${ranks} ${ranks} photon-render photon-render-mpi ${scenes}/cornell-glass.txt
+                    --method photon-map --width 64 --height 48 --caustic 10000 --global 20000 --spp 1 --gather 8
+                    --threads 1 --no-progress --out @OUT@/render.pfm)
+  endforeach()
+  photon_mpi_same(render.n2.threads2 2 photon-render photon-render-mpi ${scenes}/cornell-glass.txt
+                  --method photon-map --width 64 --height 48 --caustic 10000 --global 20000 --spp 2 --gather 4
+                  --threads 2 --no-progress --out @OUT@/render.pfm)
+endif()
+
+# failing_rank: a failure at each point, on a middle rank (and rank 0 for the write), of 3
+function(photon_mpi_fails name ranks phase bad message)
+  add_test(NAME mpi.fails.${name}
+           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=${ranks} -DPROGRAM=$<TARGET_FILE:failing_rank>
+                   -DPHASE=${phase} -DBAD=${bad} -DMESSAGE=${message} -DWORK=${work}/fails.${name}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/rank_fails.cmake)
+  set_tests_properties(mpi.fails.${name} PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
+endfunction()
+photon_mpi_fails(none 3 none 0 "")
+photon_mpi_fails(start 3 start 1 "injected failure at the start")
+photon_mpi_fails(pass 3 pass 1 "injected failure inside a photon path")
+photon_mpi_fails(pass.last 2 pass 1 "injected failure inside a photon path")
+photon_mpi_fails(after_pass 3 after-pass 2 "injected failure after the pass")
+photon_mpi_fails(write 3 write 0 "injected failure in the write")

@@ -1,0 +1,77 @@
+// A rank that fails, for the mpirun tests (tests/mpi/CMakeLists.txt): the programs' cluster
+// (examples/mpi_cluster.hpp) around a shared photon pass and a write at rank 0, with a failure
+// injected on one rank at one point. Not a user-facing option: this program exists for the test.
+//   failing_rank PHASE RANK OUT
+// PHASE: none (nobody fails), start (before any collective), pass (inside a photon's path, so
+// during a shared batch), after-pass (between the passes and the write), write (in rank 0's write:
+// RANK must be 0). OUT: the file rank 0 writes when every rank succeeded.
+// Every rank must exit non-zero with the failed rank's message, never hang, and OUT must not exist.
+#include <photon/io/output_files.hpp>
+#include <photon/scene/build.hpp>
+#include <photon/scene/parser.hpp>
+#include <photon/scene/plane.hpp>
+#include <photon/scene/scene.hpp>
+#include <photon/scene/sphere.hpp>
+#include <photon/trace/tracer.hpp>
+
+#include "mpi_cluster.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using scene_t = photon::scene<photon::sphere, photon::plane>;
+
+/// The tracer's global rule, but on the failing rank a photon emitted nearly straight up (+y: one
+/// in a few hundred) throws at its first event.
+template <class Rule>
+struct fails_at {
+    Rule rule;
+    bool fail;
+    template <class Hit, class Rng, class Sink>
+    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
+        if (fail && e.path.bounce == 0 && e.photon.direction().y > 0.99)
+            throw std::runtime_error("injected failure inside a photon path");
+        return rule.at_event(e, rng, out);
+    }
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const photon::mpi::environment mpi(argc, argv);
+    photon::examples::mpi_cluster processes(mpi, "failing_rank");
+    if (argc != 4) return processes.fail(2, "usage: failing_rank PHASE RANK OUT");
+    const std::string phase = argv[1];
+    const unsigned bad = static_cast<unsigned>(std::stoul(argv[2]));
+    const std::string out = argv[3];
+    const bool me = processes.rank() == bad;
+    try {
+        if (phase == "start" && me) throw std::runtime_error("injected failure at the start");
+        const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/airball.txt"));
+        photon::photon_tracer<scene_t> tracer(
+            scene, {.threads = 2, .streams = photon::stream_mode::keyed, .sharing = processes.sharing(2)});
+        std::vector<photon::photon_t> photons;
+        const fails_at<decltype(tracer.global_policy())> policy{tracer.global_policy(), phase == "pass" && me};
+        const auto stats = tracer.template trace_pass<photon::photon_t>(
+            photon::photon_kind::global, 20000, policy,
+            [&](std::size_t, std::vector<photon::photon_t>& r, std::uint64_t) {
+                photons.insert(photons.end(), r.begin(), r.end());
+            });
+        if (phase == "after-pass" && me) throw std::runtime_error("injected failure after the pass");
+        processes.root_writes([&] {
+            if (phase == "write" && me) throw std::runtime_error("injected failure in the write");
+            photon::output_files files;
+            files.write(out, std::to_string(stats.stored) + " photons\n");
+            files.commit();
+        });
+        return 0;
+    } catch (const photon::sharing_failure& e) {
+        return processes.failed(e);
+    } catch (const std::exception& e) {
+        return processes.fail(1, e.what());
+    }
+}
