@@ -9,6 +9,11 @@
 // progress bar on a terminal.
 // Every argument is checked before any work; nothing is written on failure and never half a file
 // (io/output_files.hpp). Exit status: 0 done, 2 bad scene or argument, 1 any other failure.
+// photon-render-mpi is this program built with photon::mpi: under `mpirun -n R`, --method
+// photon-map shares the photon passes among the ranks (trace/batch_sharing.hpp; every rank builds
+// the same maps), each rank renders its share of the rows, rank 0 gathers them in row order and
+// alone writes, after every rank succeeded: the same image bits as one process (examples/cluster.hpp).
+// --method light-trace and sppm are not shared yet: every rank computes the whole image, rank 0 writes.
 #include <photon/core/progress.hpp>
 #include <photon/io/hdr_image.hpp>
 #include <photon/io/output_files.hpp>
@@ -16,17 +21,23 @@
 #include <photon/render/photon_map_renderer.hpp>
 #include <photon/render/light_tracer.hpp>
 #include <photon/render/sppm.hpp>
+#include <photon/render/sppm_shard.hpp>
 #ifdef PHOTON_RENDER_WITH_OPENEXR
 #include <photon/io/exr_image.hpp>
 #endif
 
 #include "arguments.hpp"
+#include "cluster.hpp"
 #include "png.hpp"
+#ifdef PHOTON_RENDER_WITH_MPI
+#include "mpi_cluster.hpp"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <stb_image_write.h>
 
 #include <chrono>
+#include <tuple>
 #include <limits>
 #include <algorithm>
 #include <csignal>
@@ -94,6 +105,12 @@ double seconds_since(clock_type::time_point start) {
 } // namespace
 
 int main(int argc, char** argv) {
+#ifdef PHOTON_RENDER_WITH_MPI
+    const photon::mpi::environment mpi(argc, argv);
+    photon::examples::mpi_cluster processes(mpi, "photon-render");
+#else
+    photon::examples::local_cluster processes("photon-render");
+#endif
     settings how;
     CLI::App app{"Renders a scene from Jensen's photon maps and writes a linear HDR image (EXR or PFM) and a PNG."};
     app.add_option("scene", how.scene, "scene file (e.g. scenes/cornell-glass.txt)")->required();
@@ -212,8 +229,10 @@ int main(int argc, char** argv) {
         if (!scene.view()) std::printf("note: the scene has no camera; using the default one\n");
         const photon::camera view = photon::film_camera(scene.view().value_or(photon::camera{}), how.shared);
         if (auto bad = photon::check(how.shared, view)) throw bad_argument(*bad);
-        check_writable(hdr_path, "--out");
-        check_writable(png_path, "--out (its .png)");
+        if (processes.root()) { // only the writer probes (the ranks would race on one probe file)
+            check_writable(hdr_path, "--out");
+            check_writable(png_path, "--out (its .png)");
+        }
         std::printf("scene    %s read in %.3f s; film %d x %d, %d %s a pixel, %u thread%s, seed %llu\n",
                     how.scene.c_str(), seconds_since(start), view.width, view.height,
                     how.method == "sppm" ? 1 : how.shared.samples_per_pixel,
@@ -255,26 +274,57 @@ int main(int argc, char** argv) {
                 bar.update(label, fraction);
             };
             photon::sppm_renderer renderer(scene, view, how.sppm, how.shared);
+            // Several ranks: each iteration shared through the cluster's all-gather (render/sppm_shard.hpp),
+            // after a round in which the ranks agree whether one was interrupted.
+            photon::concatenating_exchange exchange(
+                photon::sppm_share{processes.rank(), processes.ranks()},
+                [&processes](std::span<const std::byte> mine, std::vector<std::byte>& all, std::vector<std::size_t>& sizes) {
+                    processes.all_gather(mine, all, sizes);
+                });
+            photon::sppm_sent sent;
+            const bool shared_run = processes.ranks() > 1;
             start = clock_type::now();
             double stops_used = 0.0;
             int written = 0;
-            while (renderer.iterations_done() < how.sppm.iterations && !interrupted) {
-                renderer.iterate();
+            while (renderer.iterations_done() < how.sppm.iterations) {
+                if (shared_run ? photon::any_stops(exchange, interrupted != 0) : interrupted != 0) {
+                    interrupted = 1;
+                    break;
+                }
+                if (shared_run) {
+                    const photon::sppm_sent now = photon::iterate_sharded(renderer, exchange);
+                    sent.camera += now.camera;
+                    sent.photons += now.photons;
+                } else {
+                    renderer.iterate();
+                }
                 const int done = renderer.iterations_done();
                 completed = done;
                 per = seconds_since(start) / done;
                 if (how.checkpoint > 0 && done % how.checkpoint == 0 && done < how.sppm.iterations) {
-                    write_image(renderer.image(), stops_used);
+                    if (processes.root()) write_image(renderer.image(), stops_used);
                     written = done;
                 }
             }
             bar.finish();
             const int done = renderer.iterations_done();
             const double total = seconds_since(start);
-            if (done > 0 && written != done) write_image(renderer.image(), stops_used);
+            if (done > 0 && written != done && processes.root()) write_image(renderer.image(), stops_used);
             const photon::dvec3 mean = renderer.image().mean();
             std::printf("render   sppm %d iteration%s in %.3f s (%.3g s an iteration)%s\n", done, done == 1 ? "" : "s", total,
                         done > 0 ? total / done : 0.0, interrupted ? "; interrupted" : "");
+            if (shared_run && done > 0) {
+                // Rank 0's share: its rows' pixels and its batches' photons (sppm_wire.hpp's sizes).
+                const auto [row0, row1] = photon::share_range(std::size_t(view.height), exchange.share());
+                const std::size_t batches = (how.sppm.photons_per_iteration + how.sppm.batch_size - 1) / how.sppm.batch_size;
+                const auto [b0, b1] = photon::share_range(batches, exchange.share());
+                const double pixels = double((row1 - row0) * std::size_t(view.width));
+                const double photons = double(std::min(how.sppm.photons_per_iteration, b1 * how.sppm.batch_size) - b0 * how.sppm.batch_size);
+                std::printf("exchange rank 0 of %u sent an iteration %.1f bytes a pixel of its %g (visible points, Ld) and "
+                            "%.1f bytes a photon of its %g (splats); it received every rank's\n",
+                            processes.ranks(), double(sent.camera) / done / pixels, pixels,
+                            double(sent.photons) / done / photons, photons);
+            }
             if (done == 0) {
                 std::printf("wrote    nothing: interrupted before the first iteration ended\n");
                 return 130;
@@ -304,6 +354,7 @@ int main(int argc, char** argv) {
         } else {
             // ---- photon maps ----
             start = clock_type::now();
+            how.shared.sharing = processes.sharing(how.shared.threads == 0 ? photon::hardware_threads() : how.shared.threads);
             const photon::render_maps maps = photon::build_render_maps(scene, how.map, how.shared);
             for (const photon::pass_stats* s : {&maps.caustic_stats, &maps.global_stats}) {
                 const char* kind = s->kind == photon::photon_kind::caustic ? "caustic" : "global";
@@ -320,7 +371,9 @@ int main(int argc, char** argv) {
             start = clock_type::now();
             photon::progress_bar bar(stderr, how.progress && isatty(fileno(stderr)) == 1);
             how.shared.progress = [&bar](double fraction) { bar.update("render", fraction); };
+            std::tie(how.shared.first_row, how.shared.rows) = processes.rows(view.height); // this rank's rows
             film = photon::photon_map_renderer(scene, maps, how.map).render(view, how.shared);
+            processes.gather_rows(film); // rank 0's film gets every rank's rows, in row order
             bar.finish();
             std::printf("render   %s in %.3f s\n",
                         how.map.gather_rays == 0 ? "preview (global map at the hit)"
@@ -328,32 +381,33 @@ int main(int argc, char** argv) {
                         seconds_since(start));
         }
 
-        // ---- write, all or nothing ----
-        start = clock_type::now();
-        const photon::hdr_image image{film.width(), film.height(), film.pixels()};
-        if (auto_exposure) stops = photon::auto_exposure(image);
-        photon::output_files files;
+        // ---- write, all or nothing: rank 0, once every rank has succeeded ----
+        processes.root_writes([&] {
+            start = clock_type::now();
+            const photon::hdr_image image{film.width(), film.height(), film.pixels()};
+            if (auto_exposure) stops = photon::auto_exposure(image);
+            photon::output_files files;
 #ifdef PHOTON_RENDER_WITH_OPENEXR
-        files.write(hdr_path, extension == ".exr" ? photon::exr_bytes(image) : photon::pfm_bytes(image));
+            files.write(hdr_path, extension == ".exr" ? photon::exr_bytes(image) : photon::pfm_bytes(image));
 #else
-        files.write(hdr_path, photon::pfm_bytes(image));
+            files.write(hdr_path, photon::pfm_bytes(image));
 #endif
-        files.write(png_path, photon::examples::png_bytes(photon::tone_map(image, stops)));
-        files.commit();
-        const photon::dvec3 mean = film.mean();
-        std::printf("wrote    %s (linear radiance, W sr^-1 m^-2; mean %.6g %.6g %.6g) and %s (exposure %+.3g stops%s, "
-                    "sRGB) in %.3f s\n",
-                    hdr_path.string().c_str(), mean.x, mean.y, mean.z, png_path.string().c_str(), stops,
-                    auto_exposure ? ", auto" : "", seconds_since(start));
+            files.write(png_path, photon::examples::png_bytes(photon::tone_map(image, stops)));
+            files.commit();
+            const photon::dvec3 mean = film.mean();
+            std::printf("wrote    %s (linear radiance, W sr^-1 m^-2; mean %.6g %.6g %.6g) and %s (exposure %+.3g stops%s, "
+                        "sRGB) in %.3f s\n",
+                        hdr_path.string().c_str(), mean.x, mean.y, mean.z, png_path.string().c_str(), stops,
+                        auto_exposure ? ", auto" : "", seconds_since(start));
+        });
         return 0;
+    } catch (const photon::sharing_failure& e) { // another rank failed (or this one, told back)
+        return processes.failed(e);
     } catch (const bad_argument& e) {
-        std::fprintf(stderr, "photon-render: %s\n", e.what());
-        return 2;
+        return processes.fail(2, e.what());
     } catch (const photon::parse_error& e) {
-        std::fprintf(stderr, "photon-render: %s\n", e.what());
-        return 2;
+        return processes.fail(2, e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "photon-render: %s\n", e.what());
-        return 1;
+        return processes.fail(1, e.what());
     }
 }

@@ -7,6 +7,9 @@
 // --policy jensen writes Jensen's photon maps instead: DIR/{caustic,global}-map.txt and .png.
 // --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
 // on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
+// photon-shoot-mpi is this program built with photon::mpi: under `mpirun -n R` the ranks share
+// every keyed batch (trace/batch_sharing.hpp) and rank 0 alone writes, after every rank succeeded:
+// the same bytes as one process (examples/cluster.hpp).
 #include <photon/core/progress.hpp>
 #include <photon/io/deposit_file.hpp>
 #include <photon/io/output_folder.hpp>
@@ -16,9 +19,13 @@
 #include <photon/trace/jensen.hpp>
 
 #include "arguments.hpp"
+#include "cluster.hpp"
 #include "png.hpp"
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
+#endif
+#ifdef PHOTON_SHOOT_WITH_MPI
+#include "mpi_cluster.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
@@ -79,7 +86,7 @@ void print_stats(const photon::pass_stats& s, double seconds) {
 }
 
 template <class Bundle>
-int run(const scene_type& scene, const settings& how) {
+int run(const scene_type& scene, const settings& how, photon::examples::cluster& processes) {
     using clock = std::chrono::steady_clock;
     const photon::stream_mode streams = how.streams == "keyed"        ? photon::stream_mode::keyed
                                         : how.streams == "sequential" ? photon::stream_mode::sequential
@@ -94,7 +101,13 @@ int run(const scene_type& scene, const settings& how) {
                 .progress = [&bar](const photon::progress_report& r) {
                     bar.update(r.kind == photon::photon_kind::caustic ? "caustic" : "global",
                                r.requested > 0 ? double(r.stored) / double(r.requested) : 1.0);
-                }});
+                },
+                .sharing = processes.sharing(how.threads == 0 ? photon::hardware_threads() : how.threads)});
+    if (processes.ranks() > 1)
+        std::printf("processes: %u ranks%s\n", processes.ranks(),
+                    tracer.streams() == photon::stream_mode::keyed
+                        ? " share every batch of photons"
+                        : " each trace every photon (sequential streams cannot be shared: --streams keyed shares them)");
     if (tracer.streams() == photon::stream_mode::sequential) {
         std::printf("random streams: sequential, one srand(%llu) sequence as in the assignment, on 1 thread%s\n",
                     static_cast<unsigned long long>(how.seed),
@@ -123,58 +136,64 @@ int run(const scene_type& scene, const settings& how) {
     // Photon files and pictures, made in parallel (output_plan: each job into its own buffer,
     // the bytes independent of the threads) and put in place all or nothing. The pictures are the
     // longest jobs: added first, so the photon files' chunks fill in around them.
-    start = clock::now();
-    const std::filesystem::path dir(how.out);
-    std::filesystem::create_directories(dir);
-    const unsigned output_threads = how.threads == 0 ? photon::hardware_threads() : how.threads;
-    if (!scene.view()) std::printf("note: the scene has no camera; the pictures use the default one\n");
-    const photon::camera view = scene.view().value_or(photon::camera{});
-    std::vector<photon::dvec3> colours;
-    for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
-    // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
-    // both kinds, caustic photons in gold so the focus stands out.
-    const auto by_surface = [&](const photon::photon_t& p) {
-        return p.surface() < colours.size() ? colours[p.surface()] : photon::dvec3(1.0);
-    };
-    const auto gold = [](const photon::photon_t&) { return photon::dvec3(1.0, 0.8, 0.25); };
-    photon::output_plan plan;
-    const auto picture = [&](const std::string& name, bool with_global, bool with_caustic) {
-        const auto id = plan.add_piece([&, with_global, with_caustic](photon::output_piece& piece) {
-            photon::photon_picture image(view);
-            if (with_global) image.add_all(global.photons, by_surface);
-            if (with_caustic && with_global) image.add_all(caustic.photons, gold);
-            else if (with_caustic) image.add_all(caustic.photons, by_surface);
-            photon::examples::append_png(image.render(), piece);
-        });
-        plan.add_file(dir / (name + ".png"), {id});
-    };
-    picture("photons", true, true);
-    picture("caustic", false, true);
-    picture("global", true, false);
-    photon::add_photon_files(plan, dir, caustic.photons, global.photons,
-                             {.text = how.format != "ply",
-                              .ply = how.format != "txt",
-                              .comments = {"photon-shoot " + how.scene + ", seed " + std::to_string(how.seed) +
-                                           ", policy " + how.policy + ", " +
-                                           (tracer.streams() == photon::stream_mode::keyed ? "keyed" : "sequential") +
-                                           " streams, max bounce " + std::to_string(how.max_bounce)}});
-    photon::output_files files;
-    plan.run(files, output_threads);
-    files.commit();
-    const double write_seconds = std::chrono::duration<double>(clock::now() - start).count();
-    const char* written = how.format == "txt" ? ".txt" : how.format == "ply" ? ".ply" : ".txt, .ply";
-    std::printf("wrote %s/{caustic,global,photons}%s and .png in %.2f s on %u thread%s\n", how.out.c_str(), written,
-                write_seconds, output_threads, output_threads == 1 ? "" : "s");
+    processes.root_writes([&] { // every rank has succeeded: rank 0 writes
+        start = clock::now();
+        const std::filesystem::path dir(how.out);
+        std::filesystem::create_directories(dir);
+        const unsigned output_threads = how.threads == 0 ? photon::hardware_threads() : how.threads;
+        if (!scene.view()) std::printf("note: the scene has no camera; the pictures use the default one\n");
+        const photon::camera view = scene.view().value_or(photon::camera{});
+        std::vector<photon::dvec3> colours;
+        for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
+        // Pictures through the scene's camera: each photon in its surface's colour; in the picture of
+        // both kinds, caustic photons in gold so the focus stands out.
+        const auto by_surface = [&](const photon::photon_t& p) {
+            return p.surface() < colours.size() ? colours[p.surface()] : photon::dvec3(1.0);
+        };
+        const auto gold = [](const photon::photon_t&) { return photon::dvec3(1.0, 0.8, 0.25); };
+        photon::output_plan plan;
+        const auto picture = [&](const std::string& name, bool with_global, bool with_caustic) {
+            const auto id = plan.add_piece([&, with_global, with_caustic](photon::output_piece& piece) {
+                photon::photon_picture image(view);
+                if (with_global) image.add_all(global.photons, by_surface);
+                if (with_caustic && with_global) image.add_all(caustic.photons, gold);
+                else if (with_caustic) image.add_all(caustic.photons, by_surface);
+                photon::examples::append_png(image.render(), piece);
+            });
+            plan.add_file(dir / (name + ".png"), {id});
+        };
+        picture("photons", true, true);
+        picture("caustic", false, true);
+        picture("global", true, false);
+        photon::add_photon_files(plan, dir, caustic.photons, global.photons,
+                                 {.text = how.format != "ply",
+                                  .ply = how.format != "txt",
+                                  .comments = {"photon-shoot " + how.scene + ", seed " + std::to_string(how.seed) +
+                                               ", policy " + how.policy + ", " +
+                                               (tracer.streams() == photon::stream_mode::keyed ? "keyed" : "sequential") +
+                                               " streams, max bounce " + std::to_string(how.max_bounce)}});
+        photon::output_files files;
+        plan.run(files, output_threads);
+        files.commit();
+        const double write_seconds = std::chrono::duration<double>(clock::now() - start).count();
+        const char* written = how.format == "txt" ? ".txt" : how.format == "ply" ? ".ply" : ".txt, .ply";
+        std::printf("wrote %s/{caustic,global,photons}%s and .png in %.2f s on %u thread%s\n", how.out.c_str(), written,
+                    write_seconds, output_threads, output_threads == 1 ? "" : "s");
+    });
     return 0;
 }
 
 /// --policy jensen: the physical pass by the BSDF, Jensen's two photon maps (trace/jensen.hpp)
 /// written as deposit files DIR/{caustic,global}-map.txt, and their deposits drawn through the
 /// camera as DIR/{caustic,global}-map.png. --caustic and --global count deposits.
-int run_jensen(const scene_type& scene, const settings& how) {
+int run_jensen(const scene_type& scene, const settings& how, photon::examples::cluster& processes) {
     using clock = std::chrono::steady_clock;
     for (const auto& w : photon::energy_warnings(scene.materials())) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    const photon::jensen_tracer tracer(scene, {.seed = how.seed, .max_bounce = how.max_bounce, .threads = how.threads});
+    const photon::jensen_tracer tracer(
+        scene, {.seed = how.seed,
+                .max_bounce = how.max_bounce,
+                .threads = how.threads,
+                .sharing = processes.sharing(how.threads == 0 ? photon::hardware_threads() : how.threads)});
     std::printf("random streams: keyed by (seed %llu, light, photon index), on %u thread%s: the same maps for any "
                 "--threads\n",
                 static_cast<unsigned long long>(how.seed), how.threads == 0 ? photon::hardware_threads() : how.threads,
@@ -204,22 +223,24 @@ int run_jensen(const scene_type& scene, const settings& how) {
         std::printf("\n");
         if (s.gave_up) std::printf("%-8s warning: %s\n", "", s.note.c_str());
     }
-    const std::filesystem::path dir(how.out);
-    std::filesystem::create_directories(dir);
-    photon::output_files files;
-    const photon::camera view = scene.view().value_or(photon::camera{});
-    std::vector<photon::dvec3> colours;
-    for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
-    const char* names[] = {"caustic-map", "global-map"};
-    for (std::size_t k = 0; k < 2; ++k) {
-        files.write(dir / (std::string(names[k]) + ".txt"), photon::deposit_text(maps[k].deposits));
-        photon::photon_picture picture(view);
-        for (const auto& d : maps[k].deposits)
-            picture.add(d.position, d.surface < colours.size() ? colours[d.surface] : photon::dvec3(1.0));
-        files.write(dir / (std::string(names[k]) + ".png"), photon::examples::png_bytes(picture.render()));
-    }
-    files.commit();
-    std::printf("wrote %s/{caustic,global}-map.txt and .png\n", how.out.c_str());
+    processes.root_writes([&] { // every rank has succeeded: rank 0 writes
+        const std::filesystem::path dir(how.out);
+        std::filesystem::create_directories(dir);
+        photon::output_files files;
+        const photon::camera view = scene.view().value_or(photon::camera{});
+        std::vector<photon::dvec3> colours;
+        for (const auto& s : scene.surfaces()) colours.push_back(photon::display_colour(scene.materials()[s.material]));
+        const char* names[] = {"caustic-map", "global-map"};
+        for (std::size_t k = 0; k < 2; ++k) {
+            files.write(dir / (std::string(names[k]) + ".txt"), photon::deposit_text(maps[k].deposits));
+            photon::photon_picture picture(view);
+            for (const auto& d : maps[k].deposits)
+                picture.add(d.position, d.surface < colours.size() ? colours[d.surface] : photon::dvec3(1.0));
+            files.write(dir / (std::string(names[k]) + ".png"), photon::examples::png_bytes(picture.render()));
+        }
+        files.commit();
+        std::printf("wrote %s/{caustic,global}-map.txt and .png\n", how.out.c_str());
+    });
     return 0;
 }
 
@@ -227,6 +248,12 @@ int run_jensen(const scene_type& scene, const settings& how) {
 
 
 int main(int argc, char** argv) {
+#ifdef PHOTON_SHOOT_WITH_MPI
+    const photon::mpi::environment mpi(argc, argv);
+    photon::examples::mpi_cluster processes(mpi, "photon-shoot");
+#else
+    photon::examples::local_cluster processes("photon-shoot");
+#endif
     settings how;
     CLI::App app{"Shoots caustic and global photons through a scene (the photon pass of the "
                  "photon-mapping assignment) and writes photon files and pictures."};
@@ -272,11 +299,10 @@ int main(int argc, char** argv) {
         return status == 0 ? 0 : 2;
     }
     // The output folder before any work: a bad --out is an argument error, not a failed run.
-    if (const auto problem = photon::output_folder_problem(how.out)) {
-        std::fprintf(stderr, "photon-shoot: --out: %s\n", problem->c_str());
-        return 2;
-    }
-    const auto made = photon::missing_folders(how.out); // removed again if the run fails
+    // (Every rank asks, so that a rank that is refused meets the others at their next collective.)
+    if (const auto problem = photon::output_folder_problem(how.out)) return processes.fail(2, "--out: " + *problem);
+    // Removed again if the run fails; only rank 0 makes folders.
+    const auto made = processes.root() ? photon::missing_folders(how.out) : std::vector<std::filesystem::path>{};
 
     // Jensen's paths end by Russian roulette: the spec's 5-bounce cut would drop power.
     if (how.policy == "jensen" && app.count("--max-bounce") == 0) how.max_bounce = 50;
@@ -289,16 +315,17 @@ int main(int argc, char** argv) {
 #endif
         if (scene.lights().empty())
             throw photon::parse_error({how.scene, 0, 0}, "the scene has no light: there is nothing to shoot");
-        if (how.policy == "jensen") return run_jensen(scene, how);
-        return how.policy == "spec" ? run<photon::spec_bundle>(scene, how)
-                                    : run<photon::physical_bundle>(scene, how);
+        if (how.policy == "jensen") return run_jensen(scene, how, processes);
+        return how.policy == "spec" ? run<photon::spec_bundle>(scene, how, processes)
+                                    : run<photon::physical_bundle>(scene, how, processes);
+    } catch (const photon::sharing_failure& e) { // another rank failed (or this one, told back)
+        photon::remove_empty_folders(made);
+        return processes.failed(e);
     } catch (const photon::parse_error& e) {
-        std::fprintf(stderr, "photon-shoot: %s\n", e.what());
         photon::remove_empty_folders(made);
-        return 2;
+        return processes.fail(2, e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "photon-shoot: %s\n", e.what());
         photon::remove_empty_folders(made);
-        return 1;
+        return processes.fail(1, e.what());
     }
 }

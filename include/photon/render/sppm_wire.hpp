@@ -14,6 +14,7 @@
 /// - a decoder checks sizes and indices and throws `std::runtime_error` on a malformed part.
 #include <photon/math/vec.hpp>
 #include <photon/render/sppm_events.hpp>
+#include <photon/trace/batch_sharing.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -32,12 +33,11 @@ struct sppm_share {
     unsigned ranks = 1; ///< processes sharing the run
 };
 
-/// The contiguous items [begin, end) of n that share `s` takes (see the file comment).
+/// The contiguous items [begin, end) of n that share `s` takes (see the file comment): the
+/// photon passes' rule (`share_begin`, trace/batch_sharing.hpp).
 [[nodiscard]] constexpr std::pair<std::size_t, std::size_t> share_range(std::size_t n, sppm_share s) noexcept {
-    const std::size_t ranks = s.ranks ? s.ranks : 1;
-    // floor(n r / R) without overflow: (n / R) r + floor((n mod R) r / R).
-    const auto cut = [&](std::size_t r) { return n / ranks * r + n % ranks * r / ranks; };
-    return {cut(s.rank), cut(s.rank + 1)};
+    const unsigned ranks = s.ranks == 0 ? 1 : s.ranks;
+    return {share_begin(n, s.rank, ranks), share_begin(n, s.rank + 1, ranks)};
 }
 
 /// The material index of a pixel without a visible point.
