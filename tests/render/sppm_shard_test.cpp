@@ -3,8 +3,10 @@
 // as MPI would (every rank receives every rank's part, in rank order), must end with exactly the
 // one-process image, radii and counts, on every rank, for R = 1, 2, 3 (and threads inside a rank).
 // The comparison can fail: the same parts merged in another rank order give other bits. Malformed
-// parts are refused with an error, never read past their end.
+// parts are refused with an error, never read past their end. And the driver photon-render-mpi
+// uses (iterate_sharded, any_stops) over a blocking exchange between threads.
 #include <photon/render/sppm.hpp>
+#include <photon/render/sppm_shard.hpp>
 #include <photon/scene/build.hpp>
 #include <photon/scene/parser.hpp>
 #include <photon/scene/plane.hpp>
@@ -14,7 +16,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <barrier>
+#include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace photon;
@@ -123,4 +128,66 @@ TEST_CASE("sppm sharded: malformed or misordered parts are refused", "[render][s
     std::vector<bytes> bad_pixel = photons;
     std::fill(bad_pixel[0].begin() + 8, bad_pixel[0].begin() + 12, std::byte{0xff}); // first splat's pixel
     CHECK_THROWS_WITH(a.take_photons(bad_pixel), Catch::Contains("out of"));
+}
+
+namespace {
+
+/// R threads as R processes: `all_gather` is a rendezvous (every thread leaves its bytes in its
+/// slot, waits for all, copies every slot in rank order, waits again before the slots are reused).
+class thread_exchange {
+public:
+    struct hall {
+        explicit hall(unsigned ranks) : slots(ranks), meet(std::ptrdiff_t(ranks)) {}
+        std::vector<bytes> slots;
+        std::barrier<> meet;
+    };
+    thread_exchange(hall& h, unsigned rank) : hall_(&h), rank_(rank) {}
+    [[nodiscard]] sppm_share share() const noexcept { return {rank_, unsigned(hall_->slots.size())}; }
+    [[nodiscard]] std::vector<bytes> all_gather(std::span<const std::byte> mine) {
+        hall_->slots[rank_].assign(mine.begin(), mine.end());
+        hall_->meet.arrive_and_wait();
+        std::vector<bytes> all = hall_->slots;
+        hall_->meet.arrive_and_wait();
+        return all;
+    }
+
+private:
+    hall* hall_;
+    unsigned rank_;
+};
+
+} // namespace
+
+// iterate_sharded and any_stops as photon-render-mpi drives them, over a blocking exchange: R
+// ranks on R threads (each rank on 1 or 2 threads of its own), stopping together after iteration
+// 2 because rank R - 1 asks to (as a Ctrl-C seen by one rank only).
+TEST_CASE("sppm sharded: iterate_sharded over a blocking exchange, ranks stopping together", "[render][sppm][shard]") {
+    static_assert(sppm_exchange<thread_exchange>, "the test's exchange must satisfy photon::sppm_exchange");
+    const scene_t s = cornell();
+    sppm_renderer<scene_t> one(s, *s.view(), options(), shared(1));
+    for (int i = 0; i < 2; ++i) one.iterate();
+    for (const unsigned ranks : {1u, 2u, 3u}) {
+        INFO(ranks << " ranks");
+        thread_exchange::hall h(ranks);
+        std::vector<film> images(ranks);
+        std::vector<int> done(ranks, 0);
+        std::vector<sppm_sent> sent(ranks);
+        {
+            std::vector<std::jthread> pool;
+            for (unsigned k = 0; k < ranks; ++k)
+                pool.emplace_back([&, k] {
+                    thread_exchange e(h, k);
+                    sppm_renderer<scene_t> r(s, *s.view(), options(), shared(1 + k % 2));
+                    while (!any_stops(e, k + 1 == ranks && r.iterations_done() == 2)) sent[k] = iterate_sharded(r, e);
+                    images[k] = r.image();
+                    done[k] = r.iterations_done();
+                });
+        }
+        for (unsigned k = 0; k < ranks; ++k) {
+            INFO("rank " << k << " sent " << sent[k].camera << " camera bytes, " << sent[k].photons << " photon bytes");
+            CHECK(done[k] == 2);
+            CHECK(images[k] == one.image());
+            CHECK(sent[k].camera > 0);
+        }
+    }
 }
