@@ -13,7 +13,9 @@
 // photon-map shares the photon passes among the ranks (trace/batch_sharing.hpp; every rank builds
 // the same maps), each rank renders its share of the rows, rank 0 gathers them in row order and
 // alone writes, after every rank succeeded: the same image bits as one process (examples/cluster.hpp).
-// --method light-trace and sppm are not shared yet: every rank computes the whole image, rank 0 writes.
+// --method sppm shares every iteration: each rank traces its rows and photon batches, and the ranks
+// exchange them so that every rank merges the same splats in the same order (render/sppm_shard.hpp).
+// --method light-trace is not shared yet: every rank computes the whole image, rank 0 writes.
 #include <photon/core/progress.hpp>
 #include <photon/io/hdr_image.hpp>
 #include <photon/io/output_files.hpp>

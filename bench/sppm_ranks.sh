@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# SPPM on 2 MPI ranks x 1 thread against 1 rank x 1 thread (docs/performance.md, "SPPM on several
+# processes"): the issue's "2 ranks >= 1.8x one" for SPPM, and the bytes a rank sends.
+#   bench/sppm_ranks.sh BUILD_DIR [REPEATS=5] [-- MORE photon-render ARGS]
+# Runs `mpirun -n 1` and `mpirun -n 2` of BUILD_DIR/examples/photon-render-mpi --method sppm on
+# mirror-caustic (160 x 120, 16 iterations of 10^5 photons, r0 0.1, --threads 1) REPEATS times in
+# turns (1, 2, 1, 2, ...) so a change of load on a shared machine falls on both alike. Prints each
+# run's wall-clock and processor (user + sys, all ranks) seconds and its render stage (rank 0's
+# "render sppm ... in X s": after MPI start-up and the scene), then the medians, the speed-ups,
+# whether every image has the bytes of the 1-rank one, and rank 0's bytes sent an iteration.
+set -euo pipefail
+build=${1:?usage: sppm_ranks.sh BUILD_DIR [REPEATS] [-- ARGS]}
+repeats=${2:-5}
+shift $(( $# < 2 ? $# : 2 ))
+[ "${1:-}" = "--" ] && shift
+bin=$build/examples/photon-render-mpi
+scene=$(dirname "$0")/../scenes/mirror-caustic.txt
+mpirun=(mpirun --oversubscribe)
+[ "$(id -u)" = 0 ] && mpirun+=(--allow-run-as-root)
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+TIMEFORMAT='%R %U %S'
+declare -A wall cpu stage
+same=yes
+for ((i = 0; i < repeats; ++i)); do
+  for n in 1 2; do
+    { time "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
+        --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/n$n.pfm" "$@" > "$tmp/log" ; } 2> "$tmp/time"
+    read -r r u s < "$tmp/time"
+    g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/log")
+    c=$(awk "BEGIN {print $u + $s}")
+    wall[$n]+="$r "; cpu[$n]+="$c "; stage[$n]+="$g "
+    [ "$n" = 2 ] && { grep '^exchange' "$tmp/log" > "$tmp/exchange" || true; cmp -s "$tmp/n1.pfm" "$tmp/n2.pfm" || same=no; }
+    printf 'run %2d, %d rank%s: %6.3f s wall, %6.3f s cpu, render stage %6.3f s\n' "$i" "$n" \
+      "$([ "$n" = 1 ] && echo ' ' || echo s)" "$r" "$c" "$g"
+  done
+done
+median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
+w1=$(echo "${wall[1]}" | median); w2=$(echo "${wall[2]}" | median)
+c1=$(echo "${cpu[1]}" | median); c2=$(echo "${cpu[2]}" | median)
+g1=$(echo "${stage[1]}" | median); g2=$(echo "${stage[2]}" | median)
+echo "median of $repeats, 1 rank:  $w1 s wall, $c1 s cpu, render stage $g1 s"
+echo "median of $repeats, 2 ranks: $w2 s wall, $c2 s cpu, render stage $g2 s"
+awk "BEGIN {printf \"speed-up (median, 1 rank / 2 ranks): render stage %.2fx, whole run %.2fx (target >= 1.8); cpu ratio (2 / 1) %.2f\n\", $g1 / $g2, $w1 / $w2, $c2 / $c1}"
+echo "2-rank images byte-identical to the 1-rank image: $same"
+cat "$tmp/exchange"
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+[ "$same" = yes ]
