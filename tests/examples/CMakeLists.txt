@@ -14,8 +14,9 @@ if(PHOTON_BUILD_BENCH)
   photon_add_test(test_bench_arguments bench_arguments_test.cpp)
   target_compile_definitions(test_bench_arguments PRIVATE
     PHOTON_BENCH="$<TARGET_FILE:photon-bench>" PHOTON_ACCURACY="$<TARGET_FILE:photon-accuracy>"
-    PHOTON_RENDER_BENCH="$<TARGET_FILE:render-bench>" PHOTON_SPPM_BENCH="$<TARGET_FILE:sppm-bench>")
-  add_dependencies(test_bench_arguments photon-bench photon-accuracy render-bench sppm-bench)
+    PHOTON_RENDER_BENCH="$<TARGET_FILE:render-bench>" PHOTON_SPPM_BENCH="$<TARGET_FILE:sppm-bench>"
+    PHOTON_SPPM_THREADS_BENCH="$<TARGET_FILE:sppm-threads-bench>")
+  add_dependencies(test_bench_arguments photon-bench photon-accuracy render-bench sppm-bench sppm-threads-bench)
 endif()
 # photon-shoot on bad mesh files.
 if(TARGET photon-shoot AND TARGET photon::openmesh)

@@ -103,3 +103,21 @@ TEST_CASE("render-bench and sppm-bench refuse bad options before any work", "[be
                     {"--bogus", "unknown option '--bogus'"}});
     fs::remove_all(dir);
 }
+
+TEST_CASE("sppm-threads-bench refuses bad options and runs small", "[bench][arguments]") {
+    const fs::path dir = scratch("sppm-threads");
+    fs::create_directories(dir);
+    check_refusals(PHOTON_SPPM_THREADS_BENCH, dir,
+                   {{"--width 1", "--width: expected a whole number from 2 to 16384, got '1'"},
+                    {"--repeats 0", "--repeats: expected a whole number from 1 to 1000, got '0'"},
+                    {"--photons x", "--photons: expected a whole number from 1 to 1000000000, got 'x'"},
+                    {"--iterations", "--iterations: needs a value"},
+                    {"--bogus", "unknown option '--bogus'"}});
+    CHECK(run(PHOTON_SPPM_THREADS_BENCH, "--scene " + (dir / "missing.txt").string(), dir).status == 2);
+    // 1 and 2 threads on a tiny film: the images must agree (exit 0 says so too).
+    const auto r = run(PHOTON_SPPM_THREADS_BENCH, "--width 16 --height 12 --iterations 2 --photons 3000 --repeats 1", dir);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("same bits: yes"));
+    CHECK_THAT(r.out, Catch::Contains("merge"));
+    fs::remove_all(dir);
+}
