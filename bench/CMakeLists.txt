@@ -88,3 +88,11 @@ target_compile_definitions(render-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOU
 add_executable(sppm-bench sppm_bench.cpp)
 target_link_libraries(sppm-bench PRIVATE photon::photon photon_warnings)
 target_compile_definitions(sppm-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# ---- mpi-bench (the MPI issue): the sharded photon pass, 2 ranks against 1; MPI ping-pong ----------
+# Run by hand: bench/mpi_scaling.sh (figures in docs/performance.md, "Past one machine").
+if(PHOTON_WITH_MPI)
+  add_executable(mpi-bench mpi_bench.cpp)
+  target_link_libraries(mpi-bench PRIVATE photon::mpi photon_warnings)
+  target_compile_definitions(mpi-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+endif()

@@ -1,0 +1,189 @@
+// mpi-bench: the sharded photon pass's scaling, and this machine's MPI latency and bandwidth.
+//   mpirun -n 2 mpi-bench [--scene FILE] [--caustic N] [--global N] [--repeats K] [--threads T]
+// Runs under exactly 2 ranks, in one run, interleaved (baseline, shared, baseline, shared, ...: a
+// change of load on a shared machine falls on both alike):
+// - baseline: rank 0 alone traces photon-shoot's keyed pass (spec bundle, N caustic + N global)
+//   with no sharing (the one-process code path) while rank 1 waits without spinning;
+// - shared: both ranks trace the same pass, each batch shared (photon::mpi::batch_exchange);
+// and prints the medians of wall time and of processor time (every rank's, MPI's polling
+// included), the ratio, the bytes a rank sent per photon emitted (counted in the exchange), and
+// a ping-pong between ranks 0 and 1: the latency (half the round trip of 8 bytes) and the
+// bandwidth (4 MiB messages). Both passes' photons are checked to be the same (else exit 1).
+#include <photon/mpi/batch_exchange.hpp>
+#include <photon/mpi/environment.hpp>
+#include <photon/scene/build.hpp>
+#include <photon/scene/parser.hpp>
+#include <photon/scene/plane.hpp>
+#include <photon/scene/scene.hpp>
+#include <photon/scene/sphere.hpp>
+#include <photon/trace/tracer.hpp>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using scene_t = photon::scene<photon::sphere, photon::plane>;
+using clock_type = std::chrono::steady_clock;
+
+struct pass_out {
+    std::vector<photon::photon_t> caustic, global;
+    std::uint64_t emitted = 0;
+};
+
+pass_out shoot(const scene_t& scene, std::size_t caustic, std::size_t global, unsigned threads,
+               photon::batch_sharing* sharing) {
+    photon::photon_tracer<scene_t, photon::spec_bundle> tracer(
+        scene, {.seed = 1, .threads = threads, .streams = photon::stream_mode::keyed, .sharing = sharing});
+    auto c = tracer.shoot_caustic(caustic);
+    auto g = tracer.shoot_global(global);
+    pass_out out;
+    out.caustic.assign(c.photons.begin(), c.photons.end());
+    out.global.assign(g.photons.begin(), g.photons.end());
+    out.emitted = c.stats.emitted + g.stats.emitted;
+    return out;
+}
+
+bool same(const std::vector<photon::photon_t>& a, const std::vector<photon::photon_t>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a[i].position() != b[i].position() || a[i].power() != b[i].power() ||
+            a[i].direction() != b[i].direction() || a[i].surface() != b[i].surface())
+            return false;
+    return true;
+}
+
+/// A barrier that does not spin: the waiting rank sleeps between tests (so that it leaves the
+/// core to the rank that works).
+void idle_barrier() {
+    MPI_Request request;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    int done = 0;
+    for (;;) {
+        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+        if (done) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+}
+
+double cpu_seconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// Half the round trip of `bytes` between ranks 0 and 1, median of `n` (seconds).
+double ping_pong(int rank, std::size_t bytes, int n) {
+    std::vector<char> buffer(bytes, 'p');
+    std::vector<double> half;
+    for (int i = 0; i < n; ++i) {
+        MPI_Barrier(MPI_COMM_WORLD);
+        const auto start = clock_type::now();
+        if (rank == 0) {
+            MPI_Send(buffer.data(), int(bytes), MPI_CHAR, 1, 0, MPI_COMM_WORLD);
+            MPI_Recv(buffer.data(), int(bytes), MPI_CHAR, 1, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        } else if (rank == 1) {
+            MPI_Recv(buffer.data(), int(bytes), MPI_CHAR, 0, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            MPI_Send(buffer.data(), int(bytes), MPI_CHAR, 0, 0, MPI_COMM_WORLD);
+        }
+        half.push_back(std::chrono::duration<double>(clock_type::now() - start).count() / 2);
+    }
+    return median(half);
+}
+
+bool whole(const char* text, unsigned long long& value) {
+    const char* end = text + std::strlen(text);
+    const auto [at, error] = std::from_chars(text, end, value);
+    return error == std::errc() && at == end && value > 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const photon::mpi::environment mpi(argc, argv);
+    const int rank = int(mpi.rank());
+    std::string scene_file = PHOTON_SCENES_DIR "/airball.txt";
+    unsigned long long caustic = 100'000, global = 100'000, repeats = 5, threads = 1;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        unsigned long long* target = a == "--caustic" ? &caustic : a == "--global" ? &global
+                                   : a == "--repeats" ? &repeats : a == "--threads" ? &threads : nullptr;
+        if (a == "--scene" && i + 1 < argc) {
+            scene_file = argv[++i];
+        } else if (target != nullptr && i + 1 < argc && whole(argv[i + 1], *target) && *target <= 100'000'000) {
+            ++i;
+        } else {
+            if (rank == 0) std::fprintf(stderr, "mpi-bench: bad argument '%s' (see the file comment)\n", a.c_str());
+            return 2;
+        }
+    }
+    if (mpi.ranks() != 2) {
+        if (rank == 0) std::fprintf(stderr, "mpi-bench: run it as mpirun -n 2 (got %u ranks)\n", mpi.ranks());
+        return 2;
+    }
+    const scene_t scene = photon::make_scene<scene_t>(photon::read_scene_file(scene_file));
+    photon::mpi::batch_exchange exchange(MPI_COMM_WORLD, unsigned(threads));
+    std::vector<double> base_wall, base_cpu, shared_wall, shared_cpu;
+    pass_out base, shared;
+    std::uint64_t bytes_before = 0;
+    for (unsigned long long r = 0; r < repeats; ++r) {
+        MPI_Barrier(MPI_COMM_WORLD);
+        if (rank == 0) {
+            const double c0 = cpu_seconds();
+            const auto t0 = clock_type::now();
+            base = shoot(scene, caustic, global, unsigned(threads), nullptr);
+            base_wall.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
+            base_cpu.push_back(cpu_seconds() - c0);
+        }
+        idle_barrier();
+        bytes_before = exchange.bytes_sent();
+        MPI_Barrier(MPI_COMM_WORLD);
+        const double c0 = cpu_seconds();
+        const auto t0 = clock_type::now();
+        shared = shoot(scene, caustic, global, unsigned(threads), &exchange);
+        MPI_Barrier(MPI_COMM_WORLD);
+        const double wall = std::chrono::duration<double>(clock_type::now() - t0).count();
+        double cpu = cpu_seconds() - c0, all_cpu = 0;
+        MPI_Reduce(&cpu, &all_cpu, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+        shared_wall.push_back(wall);
+        shared_cpu.push_back(all_cpu);
+    }
+    // Bytes of one shared pass, each rank's and in all.
+    const double mine = double(exchange.bytes_sent() - bytes_before);
+    double sent[2] = {0, 0};
+    MPI_Gather(&mine, 1, MPI_DOUBLE, sent, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    const double latency = ping_pong(rank, 8, 2000);
+    const double big = double(1 << 22);
+    const double bandwidth = big / ping_pong(rank, std::size_t(big), 50);
+    if (rank != 0) return 0;
+    if (!same(base.caustic, shared.caustic) || !same(base.global, shared.global)) {
+        std::fprintf(stderr, "mpi-bench: the shared pass's photons differ from one process's\n");
+        return 1;
+    }
+    const double bw = median(base_wall), sw = median(shared_wall);
+    std::printf("scene %s, %llu caustic + %llu global stored, %llu photons emitted, %llu thread(s) a rank, "
+                "median of %llu\n",
+                scene_file.c_str(), caustic, global, static_cast<unsigned long long>(shared.emitted), threads, repeats);
+    std::printf("1 rank  (no sharing)  wall %.4f s  cpu %.4f s\n", bw, median(base_cpu));
+    std::printf("2 ranks (shared)      wall %.4f s  cpu %.4f s (both ranks)\n", sw, median(shared_cpu));
+    std::printf("speed-up 2 ranks / 1 rank: %.3fx (wall); processor time ratio %.3f\n", bw / sw,
+                median(shared_cpu) / median(base_cpu));
+    std::printf("bytes sent per photon emitted: rank 0 %.2f, rank 1 %.2f, all %.2f (%zu-byte records, %llu "
+                "batches a rank)\n",
+                sent[0] / (double(shared.emitted) / 2), sent[1] / (double(shared.emitted) / 2),
+                (sent[0] + sent[1]) / double(shared.emitted), sizeof(photon::photon_t),
+                static_cast<unsigned long long>(exchange.rounds() / repeats));
+    std::printf("ping-pong rank 0 <-> 1: latency %.2f us (8 B, half round trip), bandwidth %.2f GB/s (4 MiB)\n",
+                latency * 1e6, bandwidth / 1e9);
+    return 0;
+}
