@@ -1,12 +1,16 @@
 # Under mpirun (only where photon::mpi is): one process's output against R = 1, 2, 3 ranks
 # (--oversubscribe; --allow-run-as-root as root), byte for byte, and a rank that fails.
-# Under ASan, Open MPI's own leaks at exit are suppressed (lsan.supp), nothing of ours.
+# Under ASan, Open MPI's own leaks at exit are suppressed (lsan.supp), nothing of ours: Open MPI keeps
+# its plugins loaded (mca_base_component_disable_dlclose) and LSan unwinds fully, so that every leak's
+# stack names the library it came from.
 add_executable(failing_rank failing_rank.cpp)
 target_link_libraries(failing_rank PRIVATE photon::mpi photon_warnings)
 target_include_directories(failing_rank PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 target_compile_definitions(failing_rank PRIVATE PHOTON_SCENES_DIR="${PHOTON_SCENES_DIR}")
 
-set(mpi_test_environment "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+set(mpi_test_environment
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0"
+    "OMPI_MCA_mca_base_component_disable_dlclose=1")
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 # photon_mpi_same(NAME RANKS PLAIN PARALLEL ARGS...): the same output files, byte for byte.
@@ -58,3 +62,6 @@ photon_mpi_fails(pass 3 pass 1 "injected failure inside a photon path")
 photon_mpi_fails(pass.last 2 pass 1 "injected failure inside a photon path")
 photon_mpi_fails(after_pass 3 after-pass 2 "injected failure after the pass")
 photon_mpi_fails(write 3 write 0 "injected failure in the write")
+if(PHOTON_SANITIZE) # the suppressions hide Open MPI's leaks, not ours
+  photon_mpi_fails(leak_reported 2 leak 1 "")
+endif()

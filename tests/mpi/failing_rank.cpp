@@ -4,7 +4,9 @@
 //   failing_rank PHASE RANK OUT
 // PHASE: none (nobody fails), start (before any collective), pass (inside a photon's path, so
 // during a shared batch), after-pass (between the passes and the write), write (in rank 0's write:
-// RANK must be 0). OUT: the file rank 0 writes when every rank succeeded.
+// RANK must be 0), leak (nobody fails, but RANK leaks a buffer: under ASan, LeakSanitizer must
+// still report our leaks with Open MPI's suppressed). OUT: the file rank 0 writes when every rank
+// succeeded.
 // Every rank must exit non-zero with the failed rank's message, never hang, and OUT must not exist.
 #include <photon/io/output_files.hpp>
 #include <photon/scene/build.hpp>
@@ -51,6 +53,10 @@ int main(int argc, char** argv) {
     const bool me = processes.rank() == bad;
     try {
         if (phase == "start" && me) throw std::runtime_error("injected failure at the start");
+        if (phase == "leak" && me) {
+            auto* leaked = new std::vector<int>(1000, 7); // deliberately never freed
+            std::printf("leaked %zu ints\n", leaked->size());
+        }
         const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/airball.txt"));
         photon::photon_tracer<scene_t> tracer(
             scene, {.threads = 2, .streams = photon::stream_mode::keyed, .sharing = processes.sharing(2)});

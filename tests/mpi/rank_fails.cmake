@@ -8,6 +8,17 @@ set(out ${WORK}/written.txt)
 execute_process(COMMAND ${mpirun_command} -n ${RANKS} ${PROGRAM} ${PHASE} ${BAD} ${out}
                 RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE errors)
 set(all "${output}\n${errors}")
+if(PHASE STREQUAL "leak") # the companion: LeakSanitizer still sees a leak of ours
+  if(NOT all MATCHES "LeakSanitizer: detected memory leaks" OR NOT all MATCHES "in main[^\n]*failing_rank")
+    message(FATAL_ERROR "rank ${BAD} leaked, yet LeakSanitizer did not report it in failing_rank's main\n${all}")
+  endif()
+  message(STATUS "a leak of ours is still reported under mpirun")
+  return()
+endif()
+# Under ASan + UBSan: no report, whatever the exit status says.
+if(all MATCHES "ERROR: [A-Za-z]+Sanitizer|runtime error:")
+  message(FATAL_ERROR "a sanitizer reported:\n${all}")
+endif()
 if(PHASE STREQUAL "none")
   if(NOT status EQUAL 0 OR NOT EXISTS ${out})
     message(FATAL_ERROR "nobody failed, yet: exit ${status}, ${out} exists: ${EXISTS}\n${all}")
