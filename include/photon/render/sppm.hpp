@@ -196,30 +196,39 @@ public:
         requires scene_with_materials<Scene>
     {
         timed(profile_.camera, [&] {
-            const auto& materials = scene_->materials();
-            std::size_t next = 0;
+            // The headers first (the parts must tile the film in order), then the parts on the threads:
+            // each writes only its own pixels.
+            std::vector<std::size_t> first(parts.size() + 1, 0);
             for (std::size_t r = 0; r < parts.size(); ++r) {
                 wire_reader in(parts[r], "camera part " + std::to_string(r));
-                const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
-                if (first != next || count > points_.size() - next) in.fail("pixels out of order or range");
-                for (std::size_t p = next; p < next + count; ++p) {
-                    const auto m = in.get<std::uint32_t>();
-                    visible_point vp;
-                    if (m != no_point) {
-                        if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
-                        vp.mat = &materials[m];
-                        vp.position = in.get_vec();
-                        vp.normal = in.get_vec();
-                        vp.wo = in.get_vec();
-                        vp.beta = in.get_vec();
-                        ld_[p] += in.get_vec();
-                    }
-                    points_[p] = vp;
-                }
-                in.finish();
-                next += count;
+                const auto at = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
+                if (at != first[r] || count > points_.size() - first[r]) in.fail("pixels out of order or range");
+                first[r + 1] = first[r] + count;
             }
-            if (next != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
+            if (first.back() != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
+            const auto& materials = scene_->materials();
+            parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t r = begin; r < end; ++r) {
+                    wire_reader in(parts[r], "camera part " + std::to_string(r));
+                    (void)in.get<std::uint64_t>();
+                    (void)in.get<std::uint64_t>();
+                    for (std::size_t p = first[r]; p < first[r + 1]; ++p) {
+                        const auto m = in.get<std::uint32_t>();
+                        visible_point vp;
+                        if (m != no_point) {
+                            if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
+                            vp.mat = &materials[m];
+                            vp.position = in.get_vec();
+                            vp.normal = in.get_vec();
+                            vp.wo = in.get_vec();
+                            vp.beta = in.get_vec();
+                            ld_[p] += in.get_vec();
+                        }
+                        points_[p] = vp;
+                    }
+                    in.finish();
+                }
+            });
         });
         timed(profile_.grid, [&] { build_grid(); });
         camera_taken_ = true;
@@ -242,8 +251,10 @@ public:
         if (!camera_taken_) throw std::logic_error("sppm: take_photons before take_camera");
         std::vector<std::vector<sppm_splat>> logs(parts.size());
         timed(profile_.merge, [&] {
-            for (std::size_t r = 0; r < parts.size(); ++r)
-                logs[r] = decode_splats(parts[r], points_.size(), "photon part " + std::to_string(r));
+            parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t r = begin; r < end; ++r)
+                    logs[r] = decode_splats(parts[r], points_.size(), "photon part " + std::to_string(r));
+            });
             merge(logs);
         });
         timed(profile_.update, [&] { update(); });
