@@ -86,7 +86,7 @@ struct sppm_options {
     std::size_t photons_per_iteration = 100'000; ///< P: photons emitted per iteration
     double initial_radius = 0.1;               ///< r_0 of every pixel (scene units)
     double alpha = 2.0 / 3.0;                  ///< gamma: the fraction of new photons kept
-    std::size_t batch_size = 4096;             ///< photons a batch (does not change the image)
+    std::size_t batch_size = 1024;             ///< photons a batch (does not change the image)
     int max_depth = 8;                         ///< specular events a camera path follows
     int max_bounce = 50;                       ///< photon paths end after this many events
 };
