@@ -31,8 +31,9 @@
 /// a fixed point would need a scale per scene and could overflow or lose the small ones; the
 /// ordered merge costs a log per batch (bounded: a wave of 16 batches a thread at a time).
 /// Every stage runs on `threads` threads: the camera pass by rows, the photons by batches, the merge
-/// by pixel ranges (thread t adds, in batch order and log order, only the splats of its pixels: the
-/// same sums in the same order, so the same bits), the update by pixels, the grid by buckets.
+/// by pixel ranges (each batch's log is split by the threads' pixel ranges as it is traced,
+/// `sppm_split_log`, and thread t adds, in batch order and log order, only its pixels' splats: the
+/// same sums in the same order, so the same bits), the update by pixels, the grid by item ranges.
 ///
 /// Sharded (several processes, rendering-notes "Past one machine"; sppm_wire.hpp): instead of
 /// `iterate()`, every process calls `trace_camera(share)` (its contiguous rows), hands every
@@ -241,7 +242,7 @@ public:
         const std::uint64_t key = std::uint64_t(done_) + 1;
         const auto [b0, b1] = share_range(batch_count(), share);
         std::vector<std::vector<sppm_splat>> logs(b1 - b0);
-        timed(profile_.photons, [&] { trace_batches(key, b0, logs); });
+        timed(profile_.photons, [&] { trace_batches(key, b0, std::span(logs)); });
         return encode_splats(logs);
     }
 
@@ -360,8 +361,9 @@ private:
         ++done_;
     }
 
-    /// The fixed-order merge: the logs in order, each in photon order, into Phi and M. Thread t of T
-    /// takes the pixels [n t / T, n (t + 1) / T) and skips the others' splats.
+    /// The fixed-order merge of whole logs (the sharded parts): the logs in order, each in photon
+    /// order, into Phi and M. Thread t of T takes the pixels [n t / T, n (t + 1) / T) and skips the
+    /// others' splats.
     void merge(std::span<const std::vector<sppm_splat>> logs) {
         std::size_t splats = 0;
         for (const auto& log : logs) splats += log.size();
@@ -378,8 +380,21 @@ private:
         });
     }
 
-    /// Traces batches b0, b0 + 1, ... (one a log) into `logs`, on the threads.
-    void trace_batches(std::uint64_t key, std::size_t b0, std::span<std::vector<sppm_splat>> logs) {
+    /// The split logs of a wave, in batch order, into Phi and M: thread t adds part t of each.
+    void merge(std::span<const sppm_split_log> logs) {
+        const std::size_t parts = logs.empty() ? 1 : logs.front().parts();
+        parallel_for(parts, unsigned(parts), 1, [&](std::size_t t, std::size_t) {
+            for (const sppm_split_log& log : logs)
+                for (const sppm_splat& s : log.part(t)) {
+                    phi_[s.pixel] += s.value;
+                    ++m_[s.pixel];
+                }
+        });
+    }
+
+    /// Traces batches b0, b0 + 1, ... (one a log: a vector or a split log) into `logs`, on the threads.
+    template <class Log>
+    void trace_batches(std::uint64_t key, std::size_t b0, std::span<Log> logs) {
         const auto& lights = scene_->lights();
         if (lights.empty()) return;
         const std::size_t total = options_.photons_per_iteration;
@@ -392,7 +407,7 @@ private:
         std::mutex progress_mutex;
         parallel_for(logs.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
             for (std::size_t b = begin; b < end; ++b) {
-                std::vector<sppm_splat>& log = logs[b];
+                Log& log = logs[b];
                 log.clear();
                 const std::size_t g0 = (b0 + b) * batch, g1 = std::min(total, g0 + batch);
                 std::size_t k = 0;
@@ -418,9 +433,11 @@ private:
     void photon_pass(std::uint64_t key) {
         const std::size_t batches = batch_count();
         const std::size_t wave = std::size_t(threads()) * 16;
-        std::vector<std::vector<sppm_splat>> logs(std::min(wave, batches));
+        // Split by the threads' pixel ranges as they are traced (a wave small enough: one range).
+        const unsigned parts = options_.photons_per_iteration < 8192 ? 1u : threads();
+        std::vector<sppm_split_log> logs(std::min(wave, batches), sppm_split_log(phi_.size(), parts));
         for (std::size_t b0 = 0; b0 < batches; b0 += wave) {
-            const std::span<std::vector<sppm_splat>> these(logs.data(), std::min(batches, b0 + wave) - b0);
+            const std::span<sppm_split_log> these(logs.data(), std::min(batches, b0 + wave) - b0);
             timed(profile_.photons, [&] { trace_batches(key, b0, these); });
             timed(profile_.merge, [&] { merge(these); });
         }

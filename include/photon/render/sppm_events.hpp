@@ -16,8 +16,11 @@
 #include <photon/scene/material.hpp>
 #include <photon/trace/bsdf_policy.hpp>
 #include <photon/trace/jensen_events.hpp>
+#include <photon/trace/batch_sharing.hpp>
 #include <photon/trace/path_event.hpp>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -37,6 +40,44 @@ struct visible_point {
 struct sppm_splat {
     std::uint32_t pixel = 0; ///< row-major pixel index
     dvec3 value{0.0};        ///< f(wo, wi) Phi_photon
+};
+
+/// A batch's splat log cut into pixel ranges: part t of T holds, in photon order, the splats of the
+/// pixels [share_begin(n, t, T), share_begin(n, t + 1, T)), so T threads can each add one part of
+/// every log, in batch order: each pixel gets its splats in photon order, and no thread reads
+/// another's splats. A `record_sink<sppm_splat>`.
+class sppm_split_log {
+public:
+    /// An empty log (one part, no pixels).
+    sppm_split_log() : parts_(1), bounds_{0, 0} {}
+    /// An empty log of `pixels` pixels in `parts` ranges (at least 1).
+    sppm_split_log(std::size_t pixels, unsigned parts) : parts_(std::max(1u, parts)), bounds_(parts_.size() + 1) {
+        for (std::size_t t = 0; t < bounds_.size(); ++t) bounds_[t] = share_begin(pixels, unsigned(t), unsigned(parts_.size()));
+    }
+    /// Appends a splat to its pixel's part.
+    void push_back(const sppm_splat& s) {
+        // The interior bounds at or below the pixel: its part.
+        const auto t = std::upper_bound(bounds_.begin() + 1, bounds_.end() - 1, std::size_t(s.pixel)) - (bounds_.begin() + 1);
+        parts_[std::size_t(t)].push_back(s);
+    }
+    /// Empties every part (their memory is kept for the next batch).
+    void clear() noexcept {
+        for (auto& p : parts_) p.clear();
+    }
+    /// How many parts.
+    [[nodiscard]] std::size_t parts() const noexcept { return parts_.size(); }
+    /// Part t's splats, in photon order.
+    [[nodiscard]] const std::vector<sppm_splat>& part(std::size_t t) const noexcept { return parts_[t]; }
+    /// The splats of every part.
+    [[nodiscard]] std::size_t size() const noexcept {
+        std::size_t n = 0;
+        for (const auto& p : parts_) n += p.size();
+        return n;
+    }
+
+private:
+    std::vector<std::vector<sppm_splat>> parts_;
+    std::vector<std::size_t> bounds_; // part t: [bounds_[t], bounds_[t + 1])
 };
 
 /// Splat into covering visible points, then scatter by the BSDF (see the file comment).
