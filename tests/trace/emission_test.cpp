@@ -3,6 +3,7 @@
 // own stream (the first N records by index), for any thread count and batch size; the give-up
 // bounds and the photon-count rule; stream ids that keep the old keys. No test looks at a clock.
 #include "airball.hpp"
+#include "record_policies.hpp"
 
 #include <photon/trace/tracer.hpp>
 
@@ -23,21 +24,9 @@ namespace {
 
 using photon::test::airball;
 using photon::test::airball_two_lights;
-
-/// A multi-record policy: the roulette rule, but a copy of the photon (stuck at the hit, power on
-/// arrival) is recorded at every event before the rule decides: 1 to max_bounce + 2 records a path.
-template <class Rule>
-struct record_every_hit {
-    Rule rule;
-
-    template <class Hit, class Rng, class Sink>
-    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
-        photon::photon_t copy = e.photon;
-        copy.stick(dvec3(e.hit.point), e.hit.surface);
-        out.push_back(copy);
-        return rule.at_event(e, rng, out);
-    }
-};
+using photon::test::never_records;
+using photon::test::rare_records;
+using photon::test::record_every_hit;
 
 bool same_bits(const photon::photon_t& a, const photon::photon_t& b) {
     const dvec3* pa[] = {&a.position(), &a.direction(), &a.power()};
@@ -88,28 +77,6 @@ struct count_hits {
         return step.stops ? photon::event_step::stop(photon::path_end::absorbed) : step;
     }
     photon::roulette_events<photon::spec_directions, photon::spec_flux> rule;
-};
-
-// A policy that records rarely: at the first event, only a photon emitted steeply toward +x
-// (the spec's emission directions put well under a third of the photons there), then the
-// roulette rule goes on. A target of N records then meets the cap of
-// max_emitted_per_photon * N = 3N emitted photons first.
-struct rare_records {
-    photon::roulette_events<photon::spec_directions, photon::spec_flux> rule;
-    template <class Hit, class Rng, class Sink>
-    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
-        if (e.path.bounce == 0 && e.photon.direction().x > 0.8) out.push_back(e.photon);
-        photon::no_records none;
-        return rule.at_event(e, rng, none);
-    }
-};
-
-// Stops every path at its first hit, recording nothing.
-struct never_records {
-    template <class Hit, class Rng, class Sink>
-    photon::event_step at_event(const photon::path_event<Hit>&, Rng&, Sink&) const {
-        return photon::event_step::stop(photon::path_end::absorbed);
-    }
 };
 
 } // namespace

@@ -7,6 +7,7 @@
 // its message (all throw the same sharing_failure). The oracle is the one-process run, itself checked against a by-hand replay in
 // emission_test.cpp.
 #include "airball.hpp"
+#include "record_policies.hpp"
 #include "../support/memory_sharing.hpp"
 
 #include <photon/trace/jensen.hpp>
@@ -26,40 +27,9 @@ namespace {
 
 using photon::test::airball;
 using photon::test::airball_two_lights;
-
-/// Records a copy of the photon at every event, then the roulette rule decides: several records
-/// a path, so the N-stored rule cuts a path in the middle of a batch.
-template <class Rule>
-struct record_every_hit {
-    Rule rule;
-    template <class Hit, class Rng, class Sink>
-    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
-        photon::photon_t copy = e.photon;
-        copy.stick(dvec3(e.hit.point), e.hit.surface);
-        out.push_back(copy);
-        return rule.at_event(e, rng, out);
-    }
-};
-
-/// Records only photons emitted steeply toward +x, at their first event: the cap stops the pass.
-template <class Rule>
-struct rare_records {
-    Rule rule;
-    template <class Hit, class Rng, class Sink>
-    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
-        if (e.path.bounce == 0 && e.photon.direction().x > 0.8) out.push_back(e.photon);
-        photon::no_records none;
-        return rule.at_event(e, rng, none);
-    }
-};
-
-/// Never records: the give-up bound stops the pass.
-struct never_records {
-    template <class Hit, class Rng, class Sink>
-    photon::event_step at_event(const photon::path_event<Hit>&, Rng&, Sink&) const {
-        return photon::event_step::stop(photon::path_end::absorbed);
-    }
-};
+using photon::test::never_records;
+using photon::test::rare_records;
+using photon::test::record_every_hit;
 
 /// Throws at the first event of every path when `fail` is set (the failing process).
 struct throws_when {
