@@ -279,6 +279,7 @@ int main(int argc, char** argv) {
             const int done = renderer.iterations_done();
             const double total = seconds_since(start);
             if (done > 0 && written != done && processes.root()) write_image(renderer.image(), stops_used);
+            processes.check(); // under MPI: a rank that failed meets the others here (none is left waiting)
             const photon::dvec3 mean = renderer.image().mean();
             std::printf("render   sppm %d iteration%s in %.3f s (%.3g s an iteration)%s\n", done, done == 1 ? "" : "s", total,
                         done > 0 ? total / done : 0.0, interrupted ? "; interrupted" : "");

@@ -7,6 +7,8 @@
 /// meets the others at their next collective instead of leaving them waiting.
 #include <mpi.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -14,8 +16,9 @@
 namespace photon::mpi {
 
 /// MPI_Init_thread at construction and MPI_Finalize at destruction (one a program). A rank that
-/// leaves its scope by an exception nobody caught calls MPI_Abort: the last resort, so that the
-/// others are not left waiting for it.
+/// leaves its scope by an exception, or ends in std::terminate, calls MPI_Abort: the last resort
+/// (every failure the programs foresee goes through a status round instead), so that the others
+/// are never left waiting for it.
 class environment {
 public:
     environment(int& argc, char**& argv) {
@@ -24,6 +27,11 @@ public:
             throw std::runtime_error("photon::mpi: MPI_Init_thread failed");
         // Errors come back as codes (checked in collective.hpp), not as a silent abort.
         MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+        std::set_terminate([] {
+            std::fputs("photon::mpi: std::terminate; aborting every rank\n", stderr);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+            std::abort();
+        });
         MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
         MPI_Comm_size(MPI_COMM_WORLD, &size_);
         if (provided < MPI_THREAD_FUNNELED) {
