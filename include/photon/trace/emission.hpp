@@ -33,11 +33,11 @@
 #include <photon/trace/batch_sharing.hpp>
 #include <photon/trace/flux_policy.hpp>
 #include <photon/trace/pass_stats.hpp>
+#include <photon/trace/shared_batch.hpp>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -78,97 +78,6 @@ struct emission_settings {
 };
 
 namespace detail {
-
-/// One path's outcome in a keyed batch: how many records it appended and how it ended.
-struct path_outcome {
-    std::uint32_t records;
-    path_end end;
-};
-
-/// What a shared pass keeps between batches (its send and receive buffers).
-struct share_buffers {
-    std::vector<std::byte> mine, all;
-    std::vector<std::size_t> sizes;
-};
-
-/// A shared batch: traces this process's chunks [share_begin(rank), share_begin(rank + 1)) on
-/// `threads` threads with `trace_chunk`, sends their outcomes (each packed in 4 bytes: records << 3
-/// | end) and records, and fills `ends`, `kept` and `tallies` of every other process's chunks
-/// from what they sent, so that all of the batch is known on every process.
-template <class Record, class TraceChunk>
-void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk, unsigned threads,
-                  const TraceChunk& trace_chunk, std::vector<path_outcome>& ends,
-                  std::vector<std::vector<Record>>& kept, std::vector<pass_stats>& tallies, share_buffers& buffers) {
-    static_assert(std::is_trivially_copyable_v<Record>, "photon::emit_photons: shared records must be trivially copyable");
-    const unsigned ranks = sharing.ranks(), rank = sharing.rank();
-    const auto index_of = [&](std::size_t c) { return std::min(ends.size(), c * chunk); };
-    const std::size_t c0 = share_begin(chunks, rank, ranks), c1 = share_begin(chunks, rank + 1, ranks);
-    std::string failure;
-    buffers.mine.clear();
-    try {
-        const std::size_t base = index_of(c0);
-        parallel_for(index_of(c1) - base, threads, chunk,
-                     [&](std::size_t b, std::size_t e) { trace_chunk(base + b, base + e); });
-        // The message: the outcomes, then the records chunk by chunk.
-        std::size_t records = 0;
-        for (std::size_t c = c0; c < c1; ++c) records += kept[c].size();
-        buffers.mine.resize((index_of(c1) - base) * 4 + records * sizeof(Record));
-        std::byte* at = buffers.mine.data();
-        for (std::size_t j = base; j < index_of(c1); ++j, at += 4) {
-            if (ends[j].records >= (1u << 29))
-                throw std::length_error("photon::emit_photons: a path appended more than 2^29 records");
-            const std::uint32_t packed = (ends[j].records << 3) | static_cast<std::uint32_t>(ends[j].end);
-            std::memcpy(at, &packed, 4);
-        }
-        for (std::size_t c = c0; c < c1; ++c) {
-            if (!kept[c].empty()) std::memcpy(at, kept[c].data(), kept[c].size() * sizeof(Record));
-            at += kept[c].size() * sizeof(Record);
-        }
-    } catch (const std::exception& e) {
-        failure = e.what();
-        if (failure.empty()) failure = "unknown failure";
-    } catch (...) {
-        failure = "unknown failure";
-    }
-    // A failure is told to every process here, and every process (this one too) leaves by the
-    // same sharing_failure: none may go on to another collective the others will not reach.
-    sharing.all_gather(buffers.mine, failure, buffers.all, buffers.sizes);
-    if (!failure.empty()) throw sharing_failure(rank, failure); // for a sharing that did not throw
-    // Every other process's chunks, from its bytes.
-    const std::byte* from = buffers.all.data();
-    for (unsigned r = 0; r < ranks; ++r) {
-        const std::size_t b0 = share_begin(chunks, r, ranks), b1 = share_begin(chunks, r + 1, ranks);
-        const std::byte* end_of_rank = from + buffers.sizes[r];
-        if (r == rank) {
-            from = end_of_rank;
-            continue;
-        }
-        const std::size_t n = index_of(b1) - index_of(b0);
-        if (buffers.sizes[r] < n * 4) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
-        for (std::size_t j = index_of(b0); j < index_of(b1); ++j, from += 4) {
-            std::uint32_t packed = 0;
-            std::memcpy(&packed, from, 4);
-            if ((packed & 7u) > static_cast<std::uint32_t>(path_end::absorbed))
-                throw std::runtime_error("photon::emit_photons: a process sent a bad path end");
-            ends[j] = {packed >> 3, static_cast<path_end>(packed & 7u)};
-        }
-        for (std::size_t c = b0; c < b1; ++c) {
-            std::size_t records = 0;
-            pass_stats tally;
-            for (std::size_t j = index_of(c); j < index_of(c + 1); ++j) {
-                records += ends[j].records;
-                tally.count(ends[j].end);
-            }
-            if (std::size_t(end_of_rank - from) < records * sizeof(Record))
-                throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
-            kept[c].resize(records);
-            if (records > 0) std::memcpy(kept[c].data(), from, records * sizeof(Record));
-            from += records * sizeof(Record);
-            tallies[c] = tally;
-        }
-        if (from != end_of_rank) throw std::runtime_error("photon::emit_photons: a process sent extra bytes");
-    }
-}
 
 /// The state of one light's emission: what was taken so far, the rule and the bounds. The one
 /// place where the stop rule and the give-up bounds are written.
