@@ -1,7 +1,9 @@
 #pragma once
 // The processes an example program runs on: this one alone (`local_cluster`), or the ranks of an
 // mpirun (`mpi_cluster`, mpi_cluster.hpp, in the programs built with photon::mpi). The program's
-// code is the same; the cluster says who traces what, who writes, and how a failure is told.
+// code is the same, compiled once: its `program_main` takes a `cluster&`, and two mains give it
+// one, main_local.cpp (photon-shoot, photon-render: no MPI) and main_mpi.cpp (photon-shoot-mpi,
+// photon-render-mpi). The cluster says who traces what, who writes, and how a failure is told.
 // Every method but rank/ranks/root/rows is a collective under MPI: call them on every rank, in
 // the same order; a failure goes through `fail` (this rank's) or `failed` (another rank's).
 #include <photon/render/film.hpp>
@@ -45,6 +47,11 @@ public:
     /// Collective: when all succeeded so far, `write()` at the root alone; then all return.
     virtual void root_writes(const std::function<void()>& write) = 0;
 };
+
+/// The program's own main (photon_shoot.cpp, photon_render.cpp), on `processes`.
+int program_main(int argc, char** argv, cluster& processes);
+/// The program's name, for its messages.
+extern const char* const program_name;
 
 /// One process: no sharing, every row, writes itself.
 class local_cluster final : public cluster {

@@ -9,7 +9,8 @@
 // progress bar on a terminal.
 // Every argument is checked before any work; nothing is written on failure and never half a file
 // (io/output_files.hpp). Exit status: 0 done, 2 bad scene or argument, 1 any other failure.
-// photon-render-mpi is this program built with photon::mpi: under `mpirun -n R`, --method
+// photon-render-mpi is this program with main_mpi.cpp's main (photon-render: main_local.cpp's,
+// no MPI): under `mpirun -n R`, --method
 // photon-map shares the photon passes among the ranks (trace/batch_sharing.hpp; every rank builds
 // the same maps), each rank renders its share of the rows, rank 0 gathers them in row order and
 // alone writes, after every rank succeeded: the same image bits as one process (examples/cluster.hpp).
@@ -28,9 +29,6 @@
 #include "arguments.hpp"
 #include "cluster.hpp"
 #include "png.hpp"
-#ifdef PHOTON_RENDER_WITH_MPI
-#include "mpi_cluster.hpp"
-#endif
 
 #include <CLI/CLI.hpp>
 #include <stb_image_write.h>
@@ -103,13 +101,10 @@ double seconds_since(clock_type::time_point start) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-#ifdef PHOTON_RENDER_WITH_MPI
-    const photon::mpi::environment mpi(argc, argv);
-    photon::examples::mpi_cluster processes(mpi, "photon-render");
-#else
-    photon::examples::local_cluster processes("photon-render");
-#endif
+const char* const photon::examples::program_name = "photon-render";
+
+/// The program (the former main), on the processes main_local.cpp or main_mpi.cpp gives it.
+static int run_program(int argc, char** argv, photon::examples::cluster& processes) {
     settings how;
     CLI::App app{"Renders a scene from Jensen's photon maps and writes a linear HDR image (EXR or PFM) and a PNG."};
     app.add_option("scene", how.scene, "scene file (e.g. scenes/cornell-glass.txt)")->required();
@@ -368,4 +363,8 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
         return processes.fail(1, e.what());
     }
+}
+
+int photon::examples::program_main(int argc, char** argv, cluster& processes) {
+    return run_program(argc, argv, processes);
 }

@@ -7,9 +7,9 @@
 // --policy jensen writes Jensen's photon maps instead: DIR/{caustic,global}-map.txt and .png.
 // --threads N traces on N threads (default: all cores) with keyed random streams; the spec policy
 // on one thread draws from the assignment's single srand(seed) sequence instead (see tracer.hpp).
-// photon-shoot-mpi is this program built with photon::mpi: under `mpirun -n R` the ranks share
-// every keyed batch (trace/batch_sharing.hpp) and rank 0 alone writes, after every rank succeeded:
-// the same bytes as one process (examples/cluster.hpp).
+// photon-shoot-mpi is this program with main_mpi.cpp's main (photon-shoot: main_local.cpp's, no
+// MPI): under `mpirun -n R` the ranks share every keyed batch (trace/batch_sharing.hpp) and rank 0
+// alone writes, after every rank succeeded: the same bytes as one process (examples/cluster.hpp).
 #include <photon/core/progress.hpp>
 #include <photon/io/deposit_file.hpp>
 #include <photon/io/output_folder.hpp>
@@ -23,9 +23,6 @@
 #include "png.hpp"
 #ifdef PHOTON_SHOOT_WITH_MESH
 #include <photon/mesh/mesh.hpp>
-#endif
-#ifdef PHOTON_SHOOT_WITH_MPI
-#include "mpi_cluster.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
@@ -247,13 +244,10 @@ int run_jensen(const scene_type& scene, const settings& how, photon::examples::c
 } // namespace
 
 
-int main(int argc, char** argv) {
-#ifdef PHOTON_SHOOT_WITH_MPI
-    const photon::mpi::environment mpi(argc, argv);
-    photon::examples::mpi_cluster processes(mpi, "photon-shoot");
-#else
-    photon::examples::local_cluster processes("photon-shoot");
-#endif
+const char* const photon::examples::program_name = "photon-shoot";
+
+/// The program (the former main), on the processes main_local.cpp or main_mpi.cpp gives it.
+static int run_program(int argc, char** argv, photon::examples::cluster& processes) {
     settings how;
     CLI::App app{"Shoots caustic and global photons through a scene (the photon pass of the "
                  "photon-mapping assignment) and writes photon files and pictures."};
@@ -328,4 +322,8 @@ int main(int argc, char** argv) {
         photon::remove_empty_folders(made);
         return processes.fail(1, e.what());
     }
+}
+
+int photon::examples::program_main(int argc, char** argv, cluster& processes) {
+    return run_program(argc, argv, processes);
 }
