@@ -15,6 +15,11 @@
 ///   sequential loop takes them; what is traced past the stop is dropped. So the records, their
 ///   order, their bits and every count in `pass_stats` are the same for any thread count and any
 ///   batch size.
+/// - keyed and shared (`emission_settings::sharing`, batch_sharing.hpp): each process traces only
+///   its contiguous share of each batch's chunks and the outcomes and records are exchanged as
+///   bytes (4 bytes an outcome, then the records' bytes), so every process takes the same outcomes
+///   in the same index order: the same records, bits and counts as one process. Records must be
+///   trivially copyable. Without `sharing` the loop is the one-process loop, untouched.
 /// Give-up bounds (both count emitted photons by index, in both modes, so they hold alike): a
 /// light whose rule asks for N records stops when it has emitted `give_up_after` photons and
 /// recorded none, or `max_emitted_per_record * max(N, 1)` photons; `pass_stats::note` says so.
@@ -25,8 +30,10 @@
 #include <photon/random/keys.hpp>
 #include <photon/random/uniform_random_source.hpp>
 #include <photon/scene/material.hpp>
+#include <photon/trace/batch_sharing.hpp>
 #include <photon/trace/flux_policy.hpp>
 #include <photon/trace/pass_stats.hpp>
+#include <photon/trace/shared_batch.hpp>
 
 #include <algorithm>
 #include <cstddef>
@@ -35,6 +42,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace photon {
@@ -66,6 +74,7 @@ struct emission_settings {
     std::uint64_t give_up_after = 1'000'000;    ///< give up after this many with no record
     std::uint64_t max_emitted_per_record = 10'000; ///< give up after this many times the target
     std::function<void(const progress_report&)> progress{}; ///< called on the calling thread
+    batch_sharing* sharing = nullptr; ///< keyed: processes sharing each batch (null: this one alone)
 };
 
 namespace detail {
@@ -197,12 +206,16 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
             }
         } else if constexpr (keyed_random_source<Rng>) {
             const unsigned threads = settings.threads == 0 ? hardware_threads() : settings.threads;
+            // A shared pass sizes its batches from every process's threads (the same on all).
+            const unsigned workers = settings.sharing == nullptr ? threads : settings.sharing->workers();
             constexpr std::size_t chunk = 512;                          // indices a thread takes at a time
             constexpr std::size_t largest_batch = std::size_t(1) << 18; // outcomes a batch at most
-            struct outcome {
-                std::uint32_t records; // how many records the path appended
-                path_end end;
-            };
+            using outcome = detail::path_outcome;
+            if constexpr (!std::is_trivially_copyable_v<Record>) {
+                if (settings.sharing != nullptr)
+                    throw std::invalid_argument("photon::emit_photons: a shared pass needs trivially copyable records");
+            }
+            detail::share_buffers share;
             // Each index's outcome; each chunk's records in index order (only those are kept: most
             // caustic photons are discarded) and its path-end counts.
             std::vector<outcome> ends;
@@ -221,7 +234,7 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                                                              : std::max(missing, 4096.0));
                     }
                     // At least a chunk a thread, at most largest_batch unless the threads need more.
-                    const double least = double(chunk * threads);
+                    const double least = double(chunk * workers);
                     size = static_cast<std::uint64_t>(std::clamp(wanted, least, std::max(least, double(largest_batch))));
                 }
                 size = std::min(size, e.room());
@@ -230,7 +243,8 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                 if (kept.size() < chunks) kept.resize(chunks);
                 tallies.assign(chunks, pass_stats{});
                 const std::uint64_t first = e.emitted();
-                parallel_for(ends.size(), threads, chunk, [&](std::size_t begin, std::size_t end) {
+                // Traces the chunk [begin, end) of the batch.
+                const auto trace_chunk = [&](std::size_t begin, std::size_t end) {
                     // Fill a local vector (the chunk's old buffer, for its capacity) and hand it back
                     // at the end: neighbouring chunks' vector headers share cache lines, and writing
                     // them at every record from two threads would bounce those lines between cores.
@@ -250,7 +264,13 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                     }
                     kept[begin / chunk].swap(mine);
                     tallies[begin / chunk] = tally;
-                });
+                };
+                if (settings.sharing == nullptr) {
+                    parallel_for(ends.size(), threads, chunk, trace_chunk);
+                } else if constexpr (std::is_trivially_copyable_v<Record>) {
+                    detail::trace_shared(*settings.sharing, chunks, chunk, threads, trace_chunk, ends, kept, tallies,
+                                         share);
+                }
                 // Take the outcomes in index order, as the sequential loop would. A chunk that
                 // cannot complete the rule nor cross a bound is taken whole; otherwise path by path.
                 for (std::size_t c = 0; c < chunks && !e.done(); ++c) {

@@ -1,0 +1,106 @@
+#pragma once
+/// \file
+/// One SPPM iteration shared by R processes, through a neutral exchange (render/sppm.hpp,
+/// "Sharded"; rendering-notes, "Past one machine"). The transport is the caller's: MPI ranks
+/// (photon/mpi/sppm_exchange.hpp), threads in a test. Conventions:
+/// - an `sppm_exchange` knows this process's share and has one collective, `all_gather(mine)`:
+///   every process passes its bytes and gets every process's bytes back, in rank order; every
+///   process calls it the same number of times in the same order (a failure is the exchange's to
+///   propagate: it throws on every process, never hangs one);
+/// - `iterate_sharded` is two rounds: the camera parts, then the photon parts; every process then
+///   holds the one-process state (the bits of `iterate()` on one process, any thread counts);
+/// - `any_stops` is one round of a byte a process: so that all stop after the same iteration
+///   (Ctrl-C reaches the ranks of an mpirun at different moments).
+#include <photon/render/sppm.hpp>
+#include <photon/render/sppm_wire.hpp>
+
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace photon {
+
+/// What `iterate_sharded` needs of a transport (see the file comment).
+template <class E>
+concept sppm_exchange = requires(E& e, const E& ce, std::span<const std::byte> mine) {
+    { ce.share() } -> std::same_as<sppm_share>;
+    { e.all_gather(mine) } -> std::same_as<std::vector<std::vector<std::byte>>>;
+};
+
+/// An `sppm_exchange` over a concatenating all-gather `gather(mine, all, sizes)` (all: every
+/// process's bytes concatenated in rank order; sizes: each one's count), the shape of
+/// `batch_sharing::all_gather`, `mpi::process_group::all_gather` and the example programs'
+/// cluster. It counts the bytes this process sent.
+template <class Gather>
+class concatenating_exchange {
+public:
+    /// This process's `share`, its bytes through `gather`.
+    concatenating_exchange(sppm_share share, Gather gather) : share_(share), gather_(std::move(gather)) {}
+
+    /// This process's place.
+    [[nodiscard]] sppm_share share() const noexcept { return share_; }
+
+    /// Collective: every process's bytes, in rank order.
+    [[nodiscard]] std::vector<std::vector<std::byte>> all_gather(std::span<const std::byte> mine) {
+        gather_(mine, all_, sizes_);
+        sent_ += mine.size();
+        std::vector<std::vector<std::byte>> parts(sizes_.size());
+        std::size_t at = 0;
+        for (std::size_t r = 0; r < sizes_.size(); ++r) {
+            if (sizes_[r] > all_.size() - at) throw std::runtime_error("sppm: the gathered sizes exceed the bytes");
+            parts[r].assign(all_.begin() + std::ptrdiff_t(at), all_.begin() + std::ptrdiff_t(at + sizes_[r]));
+            at += sizes_[r];
+        }
+        return parts;
+    }
+
+    /// Bytes this process has passed to `all_gather` so far.
+    [[nodiscard]] std::uint64_t bytes_sent() const noexcept { return sent_; }
+
+private:
+    sppm_share share_;
+    Gather gather_;
+    std::vector<std::byte> all_;
+    std::vector<std::size_t> sizes_;
+    std::uint64_t sent_ = 0;
+};
+
+/// The bytes one process sent in one sharded iteration.
+struct sppm_sent {
+    std::size_t camera = 0;  ///< its rows' visible points and Ld increments
+    std::size_t photons = 0; ///< its batches' splats
+};
+
+/// One SPPM iteration of `r` shared through `e` (see the file comment); collective.
+template <class Renderer, class E>
+sppm_sent iterate_sharded(Renderer& r, E& e) {
+    static_assert(sppm_exchange<E>, "photon::iterate_sharded: E must satisfy photon::sppm_exchange");
+    const sppm_share s = e.share();
+    sppm_sent sent;
+    {
+        const std::vector<std::byte> mine = r.trace_camera(s);
+        sent.camera = mine.size();
+        r.take_camera(e.all_gather(mine));
+    }
+    const std::vector<std::byte> mine = r.trace_photons(s);
+    sent.photons = mine.size();
+    r.take_photons(e.all_gather(mine));
+    return sent;
+}
+
+/// Collective: true on every process when any process passes `mine` = true.
+template <class E>
+[[nodiscard]] bool any_stops(E& e, bool mine) {
+    static_assert(sppm_exchange<E>, "photon::any_stops: E must satisfy photon::sppm_exchange");
+    const std::byte flag{static_cast<unsigned char>(mine ? 1 : 0)};
+    for (const auto& part : e.all_gather(std::span(&flag, 1)))
+        for (const std::byte b : part)
+            if (b != std::byte{0}) return true;
+    return false;
+}
+
+} // namespace photon
