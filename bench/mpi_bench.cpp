@@ -8,7 +8,8 @@
 // and prints the medians of wall time and of processor time (every rank's, MPI's polling
 // included), the ratio, the bytes a rank sent per photon emitted (counted in the exchange), and
 // a ping-pong between ranks 0 and 1: the latency (half the round trip of 8 bytes) and the
-// bandwidth (4 MiB messages). Both passes' photons are checked to be the same (else exit 1).
+// bandwidth (4 MiB messages); and each rank's time in the exchanges (communication plus waiting
+// for the other rank: load imbalance, or a rank without a core). Both passes' photons are checked to be the same (else exit 1).
 #include <photon/mpi/batch_exchange.hpp>
 #include <photon/mpi/environment.hpp>
 #include <photon/scene/build.hpp>
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
     std::vector<double> base_wall, base_cpu, shared_wall, shared_cpu;
     pass_out base, shared;
     std::uint64_t bytes_before = 0;
+    std::vector<double> exchange_seconds;
     for (unsigned long long r = 0; r < repeats; ++r) {
         MPI_Barrier(MPI_COMM_WORLD);
         if (rank == 0) {
@@ -147,6 +149,7 @@ int main(int argc, char** argv) {
         }
         idle_barrier();
         bytes_before = exchange.bytes_sent();
+        const double waited_before = exchange.seconds_in_exchange();
         MPI_Barrier(MPI_COMM_WORLD);
         const double c0 = cpu_seconds();
         const auto t0 = clock_type::now();
@@ -155,13 +158,16 @@ int main(int argc, char** argv) {
         const double wall = std::chrono::duration<double>(clock_type::now() - t0).count();
         double cpu = cpu_seconds() - c0, all_cpu = 0;
         MPI_Reduce(&cpu, &all_cpu, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+        exchange_seconds.push_back(exchange.seconds_in_exchange() - waited_before);
         shared_wall.push_back(wall);
         shared_cpu.push_back(all_cpu);
     }
     // Bytes of one shared pass, each rank's and in all.
     const double mine = double(exchange.bytes_sent() - bytes_before);
-    double sent[2] = {0, 0};
+    double sent[2] = {0, 0}, in_exchange[2] = {0, 0};
     MPI_Gather(&mine, 1, MPI_DOUBLE, sent, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    const double my_exchange = median(exchange_seconds);
+    MPI_Gather(&my_exchange, 1, MPI_DOUBLE, in_exchange, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     const double latency = ping_pong(rank, 8, 2000);
     const double big = double(1 << 22);
     const double bandwidth = big / ping_pong(rank, std::size_t(big), 50);
@@ -183,6 +189,9 @@ int main(int argc, char** argv) {
                 sent[0] / (double(shared.emitted) / 2), sent[1] / (double(shared.emitted) / 2),
                 (sent[0] + sent[1]) / double(shared.emitted), sizeof(photon::photon_t),
                 static_cast<unsigned long long>(exchange.rounds() / repeats));
+    std::printf("time in the exchanges (median, waiting for the other rank included): rank 0 %.4f s, rank 1 "
+                "%.4f s, of %.4f s\n",
+                in_exchange[0], in_exchange[1], sw);
     std::printf("ping-pong rank 0 <-> 1: latency %.2f us (8 B, half round trip), bandwidth %.2f GB/s (4 MiB)\n",
                 latency * 1e6, bandwidth / 1e9);
     return 0;

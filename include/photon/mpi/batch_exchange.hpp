@@ -3,7 +3,7 @@
 /// `photon::mpi::batch_exchange`: the `batch_sharing` of MPI ranks (trace/batch_sharing.hpp): each
 /// batch's bytes go to every rank (allgather: every rank then has every record, so every rank can
 /// build the same photon maps; photon-shoot's output is then rank 0's copy). It counts the bytes
-/// and photons' outcomes it sent, for the scaling figures.
+/// it sent, the batches and the time spent in the exchanges, for the scaling figures.
 #include <photon/mpi/collective.hpp>
 #include <photon/mpi/environment.hpp>
 #include <photon/trace/batch_sharing.hpp>
@@ -11,6 +11,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -54,18 +55,23 @@ public:
         if (!failure.empty()) fail(comm_, 1, failure);
         sent_ += mine.size();
         ++rounds_;
+        const auto start = std::chrono::steady_clock::now();
         status_round(comm_, 0, mine, all, sizes);
+        waited_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
 
     /// Bytes this rank has sent in batches so far.
     [[nodiscard]] std::uint64_t bytes_sent() const noexcept { return sent_; }
     /// Batches exchanged so far.
     [[nodiscard]] std::uint64_t rounds() const noexcept { return rounds_; }
+    /// Wall-clock seconds spent in the exchanges so far (waiting for the other ranks included).
+    [[nodiscard]] double seconds_in_exchange() const noexcept { return waited_; }
 
 private:
     MPI_Comm comm_;
     unsigned rank_ = 0, ranks_ = 1, workers_ = 1;
     std::uint64_t sent_ = 0, rounds_ = 0;
+    double waited_ = 0;
 };
 
 } // namespace photon::mpi
