@@ -10,7 +10,10 @@ target_compile_definitions(failing_rank PRIVATE PHOTON_SCENES_DIR="${PHOTON_SCEN
 
 set(mpi_test_environment
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0"
-    "OMPI_MCA_mca_base_component_disable_dlclose=1")
+    "OMPI_MCA_mca_base_component_disable_dlclose=1"
+    # CI machines are often containers without ptrace rights, where the shared-memory transport's
+    # single-copy (CMA) reads fail: copy in and out instead (the same bytes, a little slower).
+    "OMPI_MCA_btl_vader_single_copy_mechanism=none")
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 # photon_mpi_same(NAME RANKS PLAIN PARALLEL ARGS...): the same output files, byte for byte.
