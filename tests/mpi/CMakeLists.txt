@@ -13,7 +13,9 @@ set(mpi_test_environment
     "OMPI_MCA_mca_base_component_disable_dlclose=1"
     # CI machines are often containers without ptrace rights, where the shared-memory transport's
     # single-copy (CMA) reads fail: copy in and out instead (the same bytes, a little slower).
-    "OMPI_MCA_btl_vader_single_copy_mechanism=none")
+    "OMPI_MCA_btl_vader_single_copy_mechanism=none"
+    # One machine: shared memory and self only (no TCP interfaces to probe on a CI machine).
+    "OMPI_MCA_btl=self,vader")
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 # photon_mpi_same(NAME RANKS PLAIN PARALLEL ARGS...): the same output files, byte for byte.
