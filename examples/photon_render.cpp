@@ -230,10 +230,13 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             check_writable(hdr_path, "--out");
             check_writable(png_path, "--out (its .png)");
         }
-        std::printf("scene    %s read in %.3f s; film %d x %d, %d %s a pixel, %u thread%s, seed %llu\n",
-                    how.scene.c_str(), seconds_since(start), view.width, view.height,
-                    how.method == "sppm" ? 1 : how.shared.samples_per_pixel,
-                    how.method == "sppm" ? "camera path an iteration" : "samples",
+        // What a pixel gets: light tracing splats photons on the film and casts no camera ray.
+        const std::string per_pixel = how.method == "sppm"          ? "1 camera path an iteration a pixel"
+                                      : how.method == "light-trace" ? "no camera rays (photons splatted)"
+                                                                    : std::to_string(how.shared.samples_per_pixel) +
+                                                                          " samples a pixel";
+        std::printf("scene    %s read in %.3f s; film %d x %d, %s, %u thread%s, seed %llu\n",
+                    how.scene.c_str(), seconds_since(start), view.width, view.height, per_pixel.c_str(),
                     how.shared.threads == 0 ? photon::hardware_threads() : how.shared.threads,
                     how.shared.threads == 1 ? "" : "s", static_cast<unsigned long long>(how.shared.seed));
 
