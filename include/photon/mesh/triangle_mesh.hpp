@@ -258,7 +258,7 @@ private:
     // and index when nearer than t_max; returns the new t_max. Two at a time against the same
     // t_max, then the second kept only if nearer than the first: what testing one after the
     // other, lowering t_max, keeps.
-    T nearest_in(const watertight_ray<T>& wray, std::uint32_t first, std::uint32_t last, T t_min,
+    [[gnu::always_inline]] inline T nearest_in(const watertight_ray<T>& wray, std::uint32_t first, std::uint32_t last, T t_min,
                  T t_max, std::optional<typename watertight_ray<T>::candidate>& best,
                  std::uint32_t& index) const noexcept {
         const auto& tris = data_->triangles;

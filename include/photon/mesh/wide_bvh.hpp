@@ -89,6 +89,59 @@ inline void store4(float* p, float4 v) noexcept {
 }
 #endif
 
+#if defined(__GNUC__) && defined(__x86_64__)
+/// True when the CPU runs AVX2 code (and the OS saves its registers), asked once.
+[[nodiscard]] inline bool has_avx2() noexcept {
+    static const bool yes = __builtin_cpu_supports("avx2");
+    return yes;
+}
+
+/// The slab test of an 8-lane node in one AVX register: the two 4-lane halves of wide_bvh's
+/// SSE2 test side by side, the same operations lane by lane (maxps/minps keep the second operand
+/// where the first is NaN). Writes each lane's entry distance, returns the bits of the lanes hit.
+/// Only called from functions compiled for AVX2.
+[[gnu::target("avx2")]] inline unsigned slab_test8(const float (*bounds)[8], const int* near_row,
+                                                   const int* far_row, const float4* near_origin,
+                                                   const float4* far_origin,
+                                                   const float4* near_inverse,
+                                                   const float4* far_inverse, float4 t_min,
+                                                   float4 t_max, float* t_near) noexcept {
+    typedef float float8 __attribute__((vector_size(32)));
+    const float t0_ = t_min[0], t1_ = t_max[0];
+    float8 lo = {t0_, t0_, t0_, t0_, t0_, t0_, t0_, t0_};
+    float8 hi = {t1_, t1_, t1_, t1_, t1_, t1_, t1_, t1_};
+    for (int a = 0; a < 3; ++a) {
+        float8 near, far;
+        __builtin_memcpy(&near, bounds[near_row[a]], sizeof near);
+        __builtin_memcpy(&far, bounds[far_row[a]], sizeof far);
+        const float8 t0 = (near - near_origin[a][0]) * near_inverse[a][0];
+        const float8 t1 = (far - far_origin[a][0]) * far_inverse[a][0];
+        lo = t0 > lo ? t0 : lo;
+        hi = t1 < hi ? t1 : hi;
+    }
+    __builtin_memcpy(t_near, &lo, sizeof lo);
+    return unsigned(__builtin_ia32_movmskps256(reinterpret_cast<float8>(lo <= hi)));
+}
+#endif
+
+/// A float >= v (v not -inf), without a branch: the nearest float stepped up by at least one
+/// ulp (|f| 2^-23 >= ulp(f); the sum rounds to no less than f + ulp, a float), and by the
+/// smallest normal float, which covers a v that rounds to 0 or to a subnormal (also with
+/// flush-to-zero). Up to 2 ulps above v: the traversal's own roundings, which are unpredictable
+/// for random rays, cost no branch.
+template <std::floating_point T>
+[[nodiscard]] inline float float_above(T v) noexcept {
+    const float f = static_cast<float>(v);
+    return f + (std::fabs(f) * 0x1p-23f + std::numeric_limits<float>::min());
+}
+
+/// A float <= v (v not +inf), without a branch: `float_above`'s mirror.
+template <std::floating_point T>
+[[nodiscard]] inline float float_below(T v) noexcept {
+    const float f = static_cast<float>(v);
+    return f - (std::fabs(f) * 0x1p-23f + std::numeric_limits<float>::min());
+}
+
 /// v rounded to a float toward -inf (down) or +inf (up): the nearest float, stepped one ulp
 /// outward when that rounded the wrong way (by its bits, as std::nextafter would, inline and
 /// without a branch on the common path: which way the rounding went is unpredictable).
@@ -161,22 +214,37 @@ public:
 
     /// The same, calling `prefetch(first, count)` as soon as a leaf is found to be entered
     /// (before its turn comes): a hint to start loading its primitives.
+    /// On x86-64 CPUs with AVX2 (checked once, at run time) the 8 lanes of a node are tested in
+    /// one 8-lane register; elsewhere in two 4-lane halves (SSE2). The same operations on each
+    /// lane either way: the same boxes entered, the same order.
     template <class Leaf, class Prefetch>
     T traverse(const basic_ray<T>& ray, T t_min, T t_max, Leaf&& leaf,
                Prefetch&& prefetch) const noexcept {
-        const auto make_entry = [&](const node& n, int lane, const float* t_near) {
-            const auto l = static_cast<std::size_t>(lane);
-            if (n.count[l] > 0) {
-                prefetch(n.child[l], n.count[l]);
-            } else if (large_) {
-#if defined(__GNUC__)
-                // The child's node is likely visited soon: start loading its cache lines (only
-                // for trees larger than a core's L2 cache, where the loads miss).
-                const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
-                for (std::size_t b = 0; b < sizeof(node); b += 64) __builtin_prefetch(p + b);
+#if defined(__GNUC__) && defined(__x86_64__)
+        if constexpr (Width == 8)
+            if (detail::has_avx2()) return traverse_avx2(ray, t_min, t_max, leaf, prefetch);
 #endif
-            }
-            return entry{n.child[l], n.count[l], t_near[l]};
+        return walk<false>(ray, t_min, t_max, leaf, prefetch);
+    }
+
+private:
+#if defined(__GNUC__) && defined(__x86_64__)
+    // The traversal compiled for AVX2, everything it calls inlined into it (`flatten`: the
+    // leaf's primitive test too), so that the 8-lane test is one instruction per operation.
+    template <class Leaf, class Prefetch>
+    [[gnu::target("avx2"), gnu::flatten]] T traverse_avx2(const basic_ray<T>& ray, T t_min,
+                                                          T t_max, Leaf& leaf,
+                                                          Prefetch& prefetch) const noexcept {
+        return walk<true>(ray, t_min, t_max, leaf, prefetch);
+    }
+#endif
+
+    // The traversal; Avx: the node test in one 8-lane register (only inside traverse_avx2).
+    template <bool Avx, class Leaf, class Prefetch>
+    [[gnu::always_inline]] inline T walk(const basic_ray<T>& ray, T t_min, T t_max, Leaf& leaf,
+                                         Prefetch& prefetch) const noexcept {
+        const auto make_entry = [&](const node& n, int lane, const float* t_near) {
+            return enter(n, lane, t_near, prefetch);
         };
         if (nodes_.empty()) return t_max;
         // 8 float roundings: entry distances shrink, exit distances grow (see the file comment).
@@ -190,19 +258,21 @@ public:
         const T direction[3] = {ray.direction().x, ray.direction().y, ray.direction().z};
         for (int a = 0; a < 3; ++a) {
             const T d = direction[a];
-            const float lo_origin = detail::round_to_float(origin[a], false); // for lo planes
-            const float hi_origin = detail::round_to_float(origin[a], true);  // for hi planes
+            const float lo_origin = detail::float_above(origin[a]); // for lo planes
+            const float hi_origin = detail::float_below(origin[a]); // for hi planes
             const float inverse = static_cast<float>(T(1) / d); // +-inf for a zero component
-            const bool positive = !std::signbit(d);
-            near_row[a] = positive ? a : a + 3;
-            far_row[a] = positive ? a + 3 : a;
-            near_origin[a] = detail::splat4(positive ? lo_origin : hi_origin);
-            far_origin[a] = detail::splat4(positive ? hi_origin : lo_origin);
+            // Without branches: the signs of a random ray's components are unpredictable.
+            const int negative = std::signbit(d) ? 1 : 0;
+            near_row[a] = a + 3 * negative;
+            far_row[a] = a + 3 - 3 * negative;
+            const float o[2] = {lo_origin, hi_origin};
+            near_origin[a] = detail::splat4(o[negative]);
+            far_origin[a] = detail::splat4(o[1 - negative]);
             near_inverse[a] = detail::splat4(inverse * shrink);
             far_inverse[a] = detail::splat4(inverse * grow);
         }
-        const detail::float4 t_min_4 = detail::splat4(detail::round_to_float(t_min, true));
-        float t_max_f = detail::round_to_float(t_max, false);
+        const detail::float4 t_min_4 = detail::splat4(detail::float_below(t_min));
+        float t_max_f = detail::float_above(t_max);
 
         // The entry being visited is kept out of the stack: of the children a node's test hits,
         // the nearest is visited next and the others are pushed, farthest deepest. Each entry
@@ -214,7 +284,7 @@ public:
         for (;;) {
             if (current.count > 0) {
                 t_max = leaf(current.index, current.count, t_max);
-                t_max_f = detail::round_to_float(t_max, false);
+                t_max_f = detail::float_above(t_max);
             } else {
                 const node& n = nodes_[current.index];
                 // The slab test of the boxes, 4 lanes at a time; a NaN distance (0 * inf)
@@ -222,6 +292,13 @@ public:
                 float t_near[Width] = {};
                 unsigned hits = 0;
                 const detail::float4 t_max_4 = detail::splat4(t_max_f);
+#if defined(__GNUC__) && defined(__x86_64__)
+                if constexpr (Avx && Width == 8)
+                    hits = detail::slab_test8(n.bounds, near_row, far_row, near_origin,
+                                              far_origin, near_inverse, far_inverse, t_min_4,
+                                              t_max_4, t_near);
+                else
+#endif
                 for (int c = 0; c < Width; c += 4) {
                     // Lanes are filled from 0: an unused first lane (lo > hi) ends the node.
                     if (c > 0 && !(n.bounds[0][c] <= n.bounds[3][c])) break;
@@ -283,11 +360,28 @@ public:
         }
     }
 
-private:
     struct entry {
         std::uint32_t index, count;
         float t;
     };
+
+    // The stack entry of lane `lane` of n, with its loads started: a leaf's primitives through
+    // `prefetch`, an inner child's node by a cache hint (only for trees larger than a core's L2
+    // cache, where the loads miss). Always inlined: called once or more per node visited.
+    template <class Prefetch>
+    [[gnu::always_inline]] inline entry enter(const node& n, int lane, const float* t_near,
+                                              Prefetch& prefetch) const noexcept {
+        const auto l = static_cast<std::size_t>(lane);
+        if (n.count[l] > 0) {
+            prefetch(n.child[l], n.count[l]);
+        } else if (large_) {
+#if defined(__GNUC__)
+            const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
+            for (std::size_t b = 0; b < sizeof(node); b += 64) __builtin_prefetch(p + b);
+#endif
+        }
+        return entry{n.child[l], n.count[l], t_near[l]};
+    }
 
     static node empty_node() noexcept {
         node n{};
