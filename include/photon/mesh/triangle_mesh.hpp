@@ -236,7 +236,7 @@ private:
         // mesh never reach one, and its shear costs three divisions.
         std::optional<watertight_ray<T>> wray;
         std::optional<typename watertight_ray<T>::candidate> best;
-        d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) {
+        d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) __attribute__((always_inline)) {
             if (!wray) wray.emplace(ray);
             return nearest_in(*wray, first, first + count, t_min, t, best, index);
         }, [&](std::uint32_t first, std::uint32_t count) {

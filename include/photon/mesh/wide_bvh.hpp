@@ -317,21 +317,25 @@ private:
                     detail::store4(&t_near[c], lo);
                 }
                 if (hits != 0) {
-                    // Nearest first: one or two lanes are the common cases.
-                    int first = std::countr_zero(hits);
+                    // Nearest first. One or two lanes, the common cases, take one path without
+                    // a branch on which (a random ray's count is unpredictable): a lone lane is
+                    // written to the stack too, as its own farther one, but the stack does not
+                    // grow by it.
+                    const int first = std::countr_zero(hits);
                     hits &= hits - 1;
-                    if (hits == 0) {
-                        current = make_entry(n, first, t_near);
+                    if ((hits & (hits - 1)) == 0) {
+                        // Selections by masks: GCC turns the conditional forms into branches.
+                        const int two = -int(hits != 0);
+                        const int other = first ^ ((first ^ std::countr_zero(hits)) & two);
+                        const int swap = -int(t_near[other] < t_near[first]);
+                        const int flip = (first ^ other) & swap;
+                        stack[top] = make_entry(n, other ^ flip, t_near);
+                        top -= two;
+                        current = make_entry(n, first ^ flip, t_near);
                         continue;
                     }
-                    int second = std::countr_zero(hits);
+                    const int second = std::countr_zero(hits);
                     hits &= hits - 1;
-                    if (hits == 0) {
-                        if (t_near[second] < t_near[first]) std::swap(first, second);
-                        stack[top++] = make_entry(n, second, t_near);
-                        current = make_entry(n, first, t_near);
-                        continue;
-                    }
                     // Three or more: insertion by entry distance.
                     int order[Width] = {first, second};
                     int k = 2;
