@@ -154,3 +154,61 @@ TEMPLATE_TEST_CASE("the wide BVH holds every triangle once, inside float boxes t
     CHECK(unordered == 0);
     CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(m.size()));
 }
+
+TEST_CASE("the wide BVH's AVX2 and SSE2 paths visit the same leaves in the same order",
+          "[mesh][bvh]") {
+    // Where the CPU has AVX2, `traverse` tests a node's 8 lanes in one register; every other
+    // x86-64 CPU takes the two 4-lane halves of `traverse_portable`. Both must compute the same
+    // entry distances lane by lane, hence the same leaves, in the same order, with the same
+    // t_max handed to each (the leaf test is the real nearest-hit one, so pruning is exercised).
+    // A path that rounded differently, culled a lane or ordered ties otherwise would differ here.
+    const mesh m(test::bumpy_icosphere(4));
+    const auto& tree = m.wide_tree();
+    INFO("this CPU takes the " << (tree.uses_avx2() ? "AVX2" : "SSE2 (both calls alike)")
+                               << " path; seed 11");
+    aabb<double> box = m.bounds();
+    const dvec3 grow = 0.5 * box.extent();
+    box.lo -= grow;
+    box.hi += grow;
+    std::mt19937_64 rng(11);
+    const double inf = std::numeric_limits<double>::infinity();
+    struct visit {
+        std::uint32_t first, count;
+        double t_max;
+        bool operator==(const visit&) const = default;
+    };
+    std::uniform_int_distribution<std::size_t> pick(0, m.size() - 1);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int differing = 0, visits = 0, aimed_without_leaf = 0;
+    for (int i = 0; i < 20000; ++i) {
+        // Half in a uniform direction, half aimed at a random point of a random triangle (as
+        // in the test against brute force): those must reach at least that triangle's leaf.
+        const dvec3 o = test::random_point(rng, box);
+        dvec3 d = test::random_direction<double>(rng);
+        if (i % 2 == 1) {
+            const auto& tri = m.triangles()[pick(rng)];
+            double a = u(rng), b = u(rng);
+            if (a + b > 1.0) a = 1.0 - a, b = 1.0 - b;
+            d = glm::normalize(tri.v0 + a * (tri.v1 - tri.v0) + b * (tri.v2 - tri.v0) - o);
+        }
+        const ray_t ray(o, d);
+        const watertight_ray<double> w(ray);
+        const auto record = [&](std::vector<visit>& out) {
+            return [&](std::uint32_t first, std::uint32_t count, double t) {
+                out.push_back({first, count, t});
+                for (std::uint32_t k = first; k < first + count; ++k)
+                    if (const auto c = w.find(m.triangles()[k], 0.0, t)) t = c->t;
+                return t;
+            };
+        };
+        std::vector<visit> fast, portable;
+        const double t_fast = tree.traverse(ray, 0.0, inf, record(fast));
+        const double t_portable = tree.traverse_portable(ray, 0.0, inf, record(portable));
+        visits += static_cast<int>(fast.size());
+        aimed_without_leaf += i % 2 == 1 && fast.empty();
+        differing += fast != portable || t_fast != t_portable;
+    }
+    INFO(visits << " leaf visits over 20000 rays");
+    CHECK(differing == 0);
+    CHECK(aimed_without_leaf == 0); // so the lists compared are not empty
+}

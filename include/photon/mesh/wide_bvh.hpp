@@ -212,6 +212,23 @@ public:
         return traverse(ray, t_min, t_max, leaf, [](std::uint32_t, std::uint32_t) {});
     }
 
+    /// `traverse` on the SSE2 path whatever the CPU (every x86-64 one runs it): what a CPU
+    /// without AVX2 computes, for the tests that compare the two paths leaf by leaf.
+    template <class Leaf>
+    T traverse_portable(const basic_ray<T>& ray, T t_min, T t_max, Leaf&& leaf) const noexcept {
+        const auto none = [](std::uint32_t, std::uint32_t) {};
+        return walk<false>(ray, t_min, t_max, leaf, none);
+    }
+
+    /// True when `traverse` takes the AVX2 path on this CPU (the same leaves, in the same order).
+    [[nodiscard]] static bool uses_avx2() noexcept {
+#if defined(__GNUC__) && defined(__x86_64__)
+        return Width == 8 && detail::has_avx2();
+#else
+        return false;
+#endif
+    }
+
     /// The same, calling `prefetch(first, count)` as soon as a leaf is found to be entered
     /// (before its turn comes): a hint to start loading its primitives.
     /// On x86-64 CPUs with AVX2 (checked once, at run time) the 8 lanes of a node are tested in
