@@ -236,7 +236,9 @@ private:
         // mesh never reach one, and its shear costs three divisions.
         std::optional<watertight_ray<T>> wray;
         std::optional<typename watertight_ray<T>::candidate> best;
-        d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count, T t) __attribute__((always_inline)) {
+        // Always inlined: into the AVX2 traversal too (GCC would otherwise call it, leaf by leaf).
+        d.wide.traverse(ray, t_min, t_max, [&](std::uint32_t first, std::uint32_t count,
+                                               T t) __attribute__((always_inline)) {
             if (!wray) wray.emplace(ray);
             return nearest_in(*wray, first, first + count, t_min, t, best, index);
         }, [&](std::uint32_t first, std::uint32_t count) {
@@ -257,15 +259,17 @@ private:
     // The nearest of triangles [first, last) with t_min < t < t_max, two at a time, into best
     // and index when nearer than t_max; returns the new t_max. Two at a time against the same
     // t_max, then the second kept only if nearer than the first: what testing one after the
-    // other, lowering t_max, keeps.
-    [[gnu::always_inline]] inline T nearest_in(const watertight_ray<T>& wray, std::uint32_t first, std::uint32_t last, T t_min,
-                 T t_max, std::optional<typename watertight_ray<T>::candidate>& best,
-                 std::uint32_t& index) const noexcept {
+    // other, lowering t_max, keeps. An odd last triangle is paired with itself: its second
+    // answer, the same t, is never nearer than its first (no scalar tail, no branch on parity).
+    [[gnu::always_inline]] inline T nearest_in(
+        const watertight_ray<T>& wray, std::uint32_t first, std::uint32_t last, T t_min, T t_max,
+        std::optional<typename watertight_ray<T>::candidate>& best,
+        std::uint32_t& index) const noexcept {
         const auto& tris = data_->triangles;
-        std::uint32_t i = first;
-        for (; i + 1 < last; i += 2) {
+        for (std::uint32_t i = first; i < last; i += 2) {
+            const std::uint32_t j = std::min(i + 1, last - 1);
             std::optional<typename watertight_ray<T>::candidate> h0, h1;
-            wray.find_pair(tris[i], tris[i + 1], t_min, t_max, h0, h1);
+            wray.find_pair(tris[i], tris[j], t_min, t_max, h0, h1);
             if (h0) {
                 t_max = h0->t;
                 best = h0;
@@ -274,15 +278,9 @@ private:
             if (h1 && h1->t < t_max) {
                 t_max = h1->t;
                 best = h1;
-                index = i + 1;
+                index = j;
             }
         }
-        if (i < last)
-            if (auto h = wray.find(tris[i], t_min, t_max)) {
-                t_max = h->t;
-                best = h;
-                index = i;
-            }
         return t_max;
     }
 
