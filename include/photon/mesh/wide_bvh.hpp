@@ -351,24 +351,29 @@ private:
                         current = make_entry(n, first ^ flip, t_near);
                         continue;
                     }
-                    const int second = std::countr_zero(hits);
-                    hits &= hits - 1;
-                    // Three or more: insertion by entry distance.
-                    int order[Width] = {first, second};
-                    int k = 2;
-                    if (t_near[second] < t_near[first]) std::swap(order[0], order[1]);
-                    while (hits != 0) {
-                        const int l = std::countr_zero(hits);
-                        hits &= hits - 1;
-                        int j = k++;
-                        while (j > 0 && t_near[order[j - 1]] > t_near[l]) {
-                            order[j] = order[j - 1];
-                            --j;
+                    // Three or more: each lane's rank among those hit (nearer ones, and
+                    // equally near ones of lower lanes: the order a stable sort gives), by
+                    // 4-lane comparisons, then each written where its rank puts it (farthest
+                    // deepest; the nearest, rank 0, one slot above the new top, whence it is
+                    // taken): no branch but the loop's.
+                    const unsigned all = hits | (1u << first);
+                    const int k = std::popcount(all);
+                    for (unsigned rest = all; rest != 0; rest &= rest - 1) {
+                        const int l = std::countr_zero(rest);
+                        const detail::float4 t_l = detail::splat4(t_near[l]);
+                        unsigned before = 0, after = 0; // lanes with t <= t_l, t_l <= t
+                        for (int c = 0; c < Width; c += 4) {
+                            const detail::float4 t_c = detail::load4(&t_near[c]);
+                            before |= detail::le_bits(t_c, t_l) << c;
+                            after |= detail::le_bits(t_l, t_c) << c;
                         }
-                        order[j] = l;
+                        const unsigned lower = (1u << l) - 1;
+                        const int rank =
+                            std::popcount(all & ((before & ~after) | (before & after & lower)));
+                        stack[top + k - 1 - rank] = make_entry(n, l, t_near);
                     }
-                    for (int j = k - 1; j > 0; --j) stack[top++] = make_entry(n, order[j], t_near);
-                    current = make_entry(n, order[0], t_near);
+                    top += k - 1;
+                    current = stack[top];
                     continue;
                 }
             }
