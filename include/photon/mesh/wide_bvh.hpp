@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// A 4-wide BVH for traversal, collapsed from the binary SAH tree of bvh.hpp: each node holds the
-/// float boxes of up to 4 children side by side (structure of arrays), so one ray meets all four
-/// with a few 4-lane operations; the children hit are visited nearest first. Leaves are the binary
-/// tree's leaves (ranges of `bvh::order()`), so primitives stay in the same order.
+/// A wide BVH (8 children a node by default) for traversal, collapsed from the binary SAH tree of
+/// bvh.hpp: each node holds the float boxes of its children side by side (structure of arrays),
+/// so one ray meets them with a few 4-lane (or one 8-lane) operations; the children hit are
+/// visited nearest first. Leaves are the binary tree's leaves (ranges of `bvh::order()`), so
+/// primitives stay in the same order.
 ///
 /// Conservative in float around double geometry: every box is rounded outward to float (lo down,
 /// hi up); the ray's origin is rounded both ways, and each slab plane is measured from the
@@ -11,13 +12,18 @@
 /// from it rounded down); the entry distance is computed with 1 / direction shrunk, the exit with
 /// it grown, by 8 float roundings, which covers the roundings of the subtraction, the product and
 /// the reciprocal (Ize, "Robust BVH Ray Traversal", JCGT 2(2), 2013, gives 2 gamma(3) for one
-/// precision); t_max is rounded up to float. So a box the double ray touches within
+/// precision); t_max is rounded up to float (the origin and t bounds by up to 2 ulps, see
+/// `float_above`). So a box the double ray touches within
 /// [t_min, t_max] (t_min >= 0) is never culled, and the BVH finds exactly the hit the brute-force
 /// loop finds with the same primitive test. A 0 * inf = NaN (the origin on a slab plane of a ray
 /// parallel to it) leaves the interval as it was: also conservative.
 ///
 /// The 4-lane operations use GCC's vector extensions (GCC and Clang; SSE2 on x86-64 without any
-/// -march flag), with a plain loop elsewhere.
+/// -march flag), with a plain loop elsewhere. On x86-64 CPUs with AVX2 (asked at run time) a
+/// node's 8 lanes are tested in one register by a traversal compiled for AVX2 alone: the same
+/// operations lane by lane, so the same leaves in the same order. The roundings of the ray's
+/// origin and t bounds, and the ordering of the children hit, take no branch: for random rays
+/// those branches were mispredicted about half the time, most of a ray's cost.
 #include <photon/mesh/bvh.hpp>
 
 #include <algorithm>
