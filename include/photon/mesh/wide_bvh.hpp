@@ -236,7 +236,8 @@ public:
     }
 
     /// The same, calling `prefetch(first, count)` as soon as a leaf is found to be entered
-    /// (before its turn comes): a hint to start loading its primitives.
+    /// (before its turn comes): a hint to start loading its primitives (on trees whose nodes
+    /// exceed 256 KB only: on smaller ones the primitives are likely cached too).
     /// On x86-64 CPUs with AVX2 (checked once, at run time) the 8 lanes of a node are tested in
     /// one 8-lane register; elsewhere in two 4-lane halves (SSE2). The same operations on each
     /// lane either way: the same boxes entered, the same order.
@@ -397,20 +398,23 @@ private:
         float t;
     };
 
-    // The stack entry of lane `lane` of n, with its loads started: a leaf's primitives through
-    // `prefetch`, an inner child's node by a cache hint (only for trees larger than a core's L2
-    // cache, where the loads miss). Always inlined: called once or more per node visited.
+    // The stack entry of lane `lane` of n, with its loads started, only for trees larger than a
+    // core's L2 cache, where the loads miss: a leaf's primitives through `prefetch`, an inner
+    // child's node by a cache hint. On a smaller tree no branch on which kind the lane is (a
+    // random ray's is unpredictable). Always inlined: called once or more per node visited.
     template <class Prefetch>
     [[gnu::always_inline]] inline entry enter(const node& n, int lane, const float* t_near,
                                               Prefetch& prefetch) const noexcept {
         const auto l = static_cast<std::size_t>(lane);
-        if (n.count[l] > 0) {
-            prefetch(n.child[l], n.count[l]);
-        } else if (large_) {
+        if (large_) {
+            if (n.count[l] > 0) {
+                prefetch(n.child[l], n.count[l]);
+            } else {
 #if defined(__GNUC__)
-            const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
-            for (std::size_t b = 0; b < sizeof(node); b += 64) __builtin_prefetch(p + b);
+                const char* p = reinterpret_cast<const char*>(&nodes_[n.child[l]]);
+                for (std::size_t b = 0; b < sizeof(node); b += 64) __builtin_prefetch(p + b);
 #endif
+            }
         }
         return entry{n.child[l], n.count[l], t_near[l]};
     }
