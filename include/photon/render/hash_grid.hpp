@@ -8,8 +8,13 @@
 ///   others that share the bucket: callers test the distance);
 /// - items are inserted in index order, so a bucket lists them in increasing index order and a
 ///   query's visiting order is fixed: it does not depend on threads;
-/// - the cell size is the largest radius (so an item's box meets at most 4 x 4 x 4 cells);
-/// - the buckets are compressed rows (offsets into one array of item indices), built on threads.
+/// - the cell size is twice the largest radius, so an item's box (side 2 r <= one cell) meets at
+///   most 2 x 2 x 2 cells (3 a side where rounding puts an end just past a cell boundary): on
+///   mirror-caustic 320 x 240 an item is listed in 6-8 cells, against 12-22 with a cell of the
+///   largest radius, for no more photon-pass time (docs/performance.md, "SPPM on threads");
+/// - the buckets are compressed rows (offsets into one array of item indices), built on threads
+///   by a two-pass counting sort (per-range counts, a prefix sum, a scatter) into arrays that a
+///   rebuild (`build`, once an SPPM iteration) reuses without allocating.
 #include <photon/core/parallel.hpp>
 #include <photon/math/vec.hpp>
 
@@ -18,7 +23,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -34,33 +41,66 @@ public:
     /// threads (0: all; the grid is the same for any count); an item with a non-positive or
     /// non-finite radius, or a non-finite centre, is left out.
     hash_grid(std::span<const dvec3> centres, std::span<const double> radii, unsigned threads = 1) {
+        build(centres, radii, threads);
+    }
+
+    /// Rebuilds the grid over new items (as the constructor), reusing the memory of the last build:
+    /// an SPPM iteration's grid allocates nothing once the first one has grown the arrays.
+    void build(std::span<const dvec3> centres, std::span<const double> radii, unsigned threads = 1) {
         const std::size_t n = std::min(centres.size(), radii.size());
-        if (!bound(centres, radii, n, threads)) return;
-        // Compressed rows: T contiguous ranges of items, each counting its items' buckets, then
-        // every (bucket, range) a start in bucket order, range order, and each range writing its
-        // items there in index order: a bucket lists its items in increasing index order, whatever T.
+        lo_ = hi_ = dvec3(0.0);
+        cell_ = 0.0;
+        bits_ = 0;
+        if (n >= std::numeric_limits<std::uint32_t>::max()) throw std::length_error("photon::hash_grid: 2^32 items or more");
+        const std::size_t parts = std::min<std::size_t>(threads == 0 ? hardware_threads() : std::max(1u, threads),
+                                                        std::max<std::size_t>(n / 4096, 1));
+        if (!bound(centres, radii, n, parts)) {
+            offsets_.clear(); // no buckets: every query is empty
+            items_.clear();
+            return;
+        }
         // A power of two >= n buckets, indexed by the top bits of a multiplicative hash (no division).
         while ((std::size_t(1) << bits_) < n) ++bits_;
         const std::size_t buckets = std::size_t(1) << bits_;
-        const std::size_t parts = std::min<std::size_t>(threads == 0 ? hardware_threads() : std::max(1u, threads),
-                                                        std::max<std::size_t>(n / 4096, 1));
-        std::vector<std::size_t> start(parts * buckets, 0); // range t's next slot in bucket b: [t * buckets + b]
-        const auto each_range = [&](auto&& visit) {
-            parallel_for(parts, unsigned(parts), 1, [&](std::size_t t, std::size_t) {
-                for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i)
-                    for_buckets(centres[i], radii[i], [&](std::size_t h) { visit(t, h, i); });
-            });
-        };
-        each_range([&](std::size_t t, std::size_t h, std::size_t) { ++start[t * buckets + h]; });
-        offsets_.assign(buckets + 1, 0);
+        // A counting sort in two passes over T contiguous ranges of items. Pass 1: range t lists
+        // its items' buckets once (cells_[t], ends_[i]: where item i's end) and counts them per
+        // bucket (counts_[t * buckets + b]). Then every (bucket, range) gets a start, in bucket
+        // order, range order, and pass 2 writes each range's items there in index order, reading
+        // the buckets back instead of hashing again: a bucket lists its items in increasing index
+        // order, whatever T.
+        counts_.resize(parts * buckets);
+        ends_.resize(n);
+        if (cells_.size() < parts) cells_.resize(parts);
+        const auto range = [&](std::size_t t) { return std::pair{n * t / parts, n * (t + 1) / parts}; };
+        each_part(parts, [&](std::size_t t) {
+            std::uint32_t* count = counts_.data() + t * buckets;
+            std::fill(count, count + buckets, 0u);
+            std::vector<std::uint32_t>& list = cells_[t];
+            list.clear();
+            const auto [i0, i1] = range(t);
+            for (std::size_t i = i0; i < i1; ++i) {
+                for_buckets(centres[i], radii[i], [&](std::size_t h) {
+                    list.push_back(std::uint32_t(h));
+                    ++count[h];
+                });
+                ends_[i] = std::uint32_t(list.size());
+            }
+        });
         std::size_t total = 0;
-        for (std::size_t h = 0; h < buckets; ++h) {
-            offsets_[h] = total;
-            for (std::size_t t = 0; t < parts; ++t) total += std::exchange(start[t * buckets + h], total);
-        }
-        offsets_[buckets] = total;
+        for (std::size_t t = 0; t < parts; ++t) total += cells_[t].size();
+        if (total >= std::numeric_limits<std::uint32_t>::max())
+            throw std::length_error("photon::hash_grid: 2^32 (item, cell) entries or more");
+        offsets_.resize(buckets + 1);
+        prefix(parts, buckets);
         items_.resize(total);
-        each_range([&](std::size_t t, std::size_t h, std::size_t i) { items_[start[t * buckets + h]++] = std::uint32_t(i); });
+        each_part(parts, [&](std::size_t t) {
+            std::uint32_t* next = counts_.data() + t * buckets;
+            const std::uint32_t* list = cells_[t].data();
+            const auto [i0, i1] = range(t);
+            std::size_t k = 0;
+            for (std::size_t i = i0; i < i1; ++i)
+                for (; k < ends_[i]; ++k) items_[next[list[k]]++] = std::uint32_t(i);
+        });
     }
 
     /// The items that may cover x (a superset, in increasing index order); empty when x is not finite.
@@ -71,21 +111,19 @@ public:
         return {items_.data() + offsets_[h], offsets_[h + 1] - offsets_[h]};
     }
 
-    /// The cell size (the largest radius; 0 when empty).
+    /// The cell size (twice the largest radius; 0 when empty).
     [[nodiscard]] double cell_size() const noexcept { return cell_; }
 
 private:
-    /// The items' bounds and the cell size (the largest radius); false when no item is valid.
-    bool bound(std::span<const dvec3> centres, std::span<const double> radii, std::size_t n, unsigned threads) {
+    /// The items' bounds and the cell size (twice the largest radius); false when no item is valid.
+    bool bound(std::span<const dvec3> centres, std::span<const double> radii, std::size_t n, std::size_t parts) {
         struct box {
             dvec3 lo{0.0}, hi{0.0};
             double largest = 0.0;
             bool any = false;
         };
-        const unsigned parts = unsigned(std::min<std::size_t>(threads == 0 ? hardware_threads() : std::max(1u, threads),
-                                                             std::max<std::size_t>(n / 4096, 1)));
         std::vector<box> boxes(parts);
-        parallel_for(parts, parts, 1, [&](std::size_t t, std::size_t) {
+        each_part(parts, [&](std::size_t t) {
             box& b = boxes[t];
             for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
                 if (!valid(centres[i], radii[i])) continue;
@@ -101,10 +139,45 @@ private:
             if (!b.any) continue;
             lo_ = any ? glm::min(lo_, b.lo) : b.lo;
             hi_ = any ? glm::max(hi_, b.hi) : b.hi;
-            cell_ = std::max(cell_, b.largest);
+            cell_ = std::max(cell_, 2.0 * b.largest);
             any = true;
         }
         return any;
+    }
+
+    /// Calls f(t) for t in [0, parts), on `parts` threads.
+    template <class F>
+    static void each_part(std::size_t parts, F&& f) {
+        parallel_for(parts, unsigned(parts), 1, [&](std::size_t t, std::size_t) { f(t); });
+    }
+
+    /// The starts: offsets_[b] = the entries of buckets before b, and counts_[t * buckets + b]
+    /// (range t's count in bucket b) becomes range t's first slot there: the ranges before t in
+    /// bucket b come first. On the threads: each takes a block of buckets, sums it, and after a
+    /// scan of the blocks' sums writes its starts (integer sums: exact in any order).
+    void prefix(std::size_t parts, std::size_t buckets) {
+        const std::size_t blocks = parts == 1 ? 1 : std::min<std::size_t>(parts * 4, buckets);
+        std::vector<std::size_t> sums(blocks + 1, 0);
+        const auto block = [&](std::size_t k) { return std::pair{buckets * k / blocks, buckets * (k + 1) / blocks}; };
+        parallel_for(blocks, unsigned(parts), 1, [&](std::size_t k, std::size_t) {
+            const auto [b0, b1] = block(k);
+            std::size_t s = 0;
+            for (std::size_t t = 0; t < parts; ++t) {
+                const std::uint32_t* count = counts_.data() + t * buckets;
+                for (std::size_t b = b0; b < b1; ++b) s += count[b];
+            }
+            sums[k + 1] = s;
+        });
+        for (std::size_t k = 0; k < blocks; ++k) sums[k + 1] += sums[k];
+        parallel_for(blocks, unsigned(parts), 1, [&](std::size_t k, std::size_t) {
+            const auto [b0, b1] = block(k);
+            std::uint32_t at = std::uint32_t(sums[k]); // < 2^32: the total was checked
+            for (std::size_t b = b0; b < b1; ++b) {
+                offsets_[b] = at;
+                for (std::size_t t = 0; t < parts; ++t) at += std::exchange(counts_[t * buckets + b], at);
+            }
+        });
+        offsets_[buckets] = std::uint32_t(sums[blocks]);
     }
 
     /// Calls visit(bucket) once for each distinct bucket of the cells item (c, r) overlaps.
@@ -113,8 +186,8 @@ private:
         if (!valid(c, r)) return;
         const auto a = cell_of(c - dvec3(r));
         const auto b = cell_of(c + dvec3(r));
-        // A box of side 2 r <= 2 cells meets 3 cells a side, 4 when rounding puts an end just past a
-        // cell boundary: at most 64 cells.
+        // A box of side 2 r <= 1 cell meets 2 cells a side, 3 when rounding puts an end just past a
+        // cell boundary: at most 27 cells (room for 64).
         std::array<std::size_t, 64> seen; // the first k are set
         std::uint64_t mask = 0;           // bit h mod 64 of each seen h: most new buckets skip the search
         std::size_t k = 0;
@@ -153,8 +226,12 @@ private:
     dvec3 lo_{0.0}, hi_{0.0};
     double cell_ = 0.0;
     unsigned bits_ = 0; // 2^bits_ buckets
-    std::vector<std::size_t> offsets_;  // bucket b lists items_[offsets_[b], offsets_[b + 1])
+    std::vector<std::uint32_t> offsets_; // bucket b lists items_[offsets_[b], offsets_[b + 1])
     std::vector<std::uint32_t> items_;
+    // The build's scratch, kept for the next build:
+    std::vector<std::uint32_t> counts_;             // parts x buckets: a range's count, then its next slot
+    std::vector<std::vector<std::uint32_t>> cells_; // range t's items' buckets, in item order
+    std::vector<std::uint32_t> ends_;               // item i's buckets end at cells_[t][ends_[i]]
 };
 
 } // namespace photon

@@ -339,7 +339,7 @@ private:
                 centres_[p] = points_[p].mat ? points_[p].position : dvec3(0.0);
             }
         });
-        grid_ = hash_grid(centres_, radii_, shared_.threads);
+        grid_.build(centres_, radii_, shared_.threads);
     }
 
     /// The per-pixel update (pbrt-v4, SPPMIntegrator: N, r, tau with gamma = alpha); then a new iteration.

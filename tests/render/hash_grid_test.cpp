@@ -1,0 +1,168 @@
+// The hash grid (render/hash_grid.hpp) against brute force: for every query point x, each item i
+// with |x - c_i| < r_i (a valid item) is among x's candidates exactly once, and the candidates are
+// in strictly increasing index order (the order SPPM's splats are made in). Cases: uniform and
+// clustered items with mixed radii, invalid items (radius 0, negative, NaN; a non-finite centre),
+// few items in a wide box (a small table: many cells share a bucket, so the per-item deduplication
+// is exercised), queries on and just inside the items' spheres and far outside the items' bounds;
+// the same lists on 1, 2, 3 threads; a rebuild into a used grid gives a fresh grid's lists. The
+// oracle is exact (the same floating-point distance test SPPM makes), so nothing here is statistical;
+// the points come from fixed pcg32 seeds (INFO'd).
+#include <photon/random/pcg32.hpp>
+#include <photon/render/hash_grid.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+using namespace photon;
+
+namespace {
+
+struct items {
+    std::vector<dvec3> centres;
+    std::vector<double> radii;
+};
+
+dvec3 uniform_in(pcg32& rng, const dvec3& lo, const dvec3& hi) {
+    return lo + (hi - lo) * dvec3(rng.uniform(), rng.uniform(), rng.uniform());
+}
+
+// n items: centres uniform in [lo, hi] (or, when clustered, in 8 small balls), radii in
+// [r_min, r_max], and every 17th item invalid in one of four ways.
+items make_items(std::uint64_t seed, std::size_t n, dvec3 lo, dvec3 hi, double r_min, double r_max, bool clustered) {
+    pcg32 rng(seed);
+    items it;
+    std::vector<dvec3> hubs;
+    for (int k = 0; k < 8; ++k) hubs.push_back(uniform_in(rng, lo, hi));
+    for (std::size_t i = 0; i < n; ++i) {
+        dvec3 c = clustered ? hubs[i % 8] + uniform_in(rng, dvec3(-2 * r_max), dvec3(2 * r_max)) : uniform_in(rng, lo, hi);
+        double r = r_min + (r_max - r_min) * rng.uniform();
+        if (i % 17 == 5) {
+            switch ((i / 17) % 4) {
+            case 0: r = 0.0; break;
+            case 1: r = -r; break;
+            case 2: r = std::numeric_limits<double>::quiet_NaN(); break;
+            default: c.y = std::numeric_limits<double>::infinity(); break;
+            }
+        }
+        it.centres.push_back(c);
+        it.radii.push_back(r);
+    }
+    return it;
+}
+
+// Queries: uniform over the items' box grown by 3 r_max, points just inside items' spheres (along
+// a random axis at 0.999 r), and a few far outside the bounds.
+std::vector<dvec3> make_queries(std::uint64_t seed, const items& it, dvec3 lo, dvec3 hi, double r_max, std::size_t n) {
+    pcg32 rng(seed);
+    std::vector<dvec3> q;
+    for (std::size_t k = 0; k < n; ++k) q.push_back(uniform_in(rng, lo - dvec3(3 * r_max), hi + dvec3(3 * r_max)));
+    for (std::size_t i = 0; i < it.centres.size(); i += 3) {
+        dvec3 d(0.0);
+        d[int(rng.next() % 3)] = (rng.uniform() < 0.5 ? -0.999 : 0.999) * it.radii[i];
+        q.push_back(it.centres[i] + d);
+    }
+    for (const double far : {-1e6, 1e6}) q.push_back(dvec3(far, 0.5 * (lo.y + hi.y), far));
+    return q;
+}
+
+bool covers(const items& it, std::size_t i, const dvec3& x) {
+    const double r = it.radii[i];
+    if (!is_finite(it.centres[i]) || !std::isfinite(r) || !(r > 0.0)) return false;
+    const dvec3 d = it.centres[i] - x;
+    return glm::dot(d, d) < r * r; // sppm_events' test
+}
+
+// Every covering item once among x's candidates, the candidates strictly increasing and in range.
+void check_queries(const hash_grid& grid, const items& it, const std::vector<dvec3>& queries) {
+    std::size_t found = 0;
+    for (std::size_t k = 0; k < queries.size(); ++k) {
+        const auto c = grid.candidates(queries[k]);
+        INFO("query " << k);
+        for (std::size_t j = 0; j < c.size(); ++j) {
+            REQUIRE(c[j] < it.centres.size());
+            if (j > 0) REQUIRE(c[j - 1] < c[j]); // increasing, hence no item twice
+        }
+        std::size_t in = 0, covering = 0;
+        for (const std::uint32_t i : c) in += covers(it, i, queries[k]) ? 1 : 0;
+        for (std::size_t i = 0; i < it.centres.size(); ++i) covering += covers(it, i, queries[k]) ? 1 : 0;
+        REQUIRE(in == covering); // each covering item is a candidate (once: no repeats above)
+        found += covering;
+    }
+    CHECK(found >= queries.size() / 200); // not vacuous: at least the near queries meet their items
+}
+
+} // namespace
+
+TEST_CASE("hash_grid: every item within its radius of a query is a candidate exactly once", "[render][hash_grid][brute-force]") {
+    struct setup {
+        std::string name;
+        std::size_t n;
+        dvec3 lo, hi;
+        double r_min, r_max;
+        bool clustered;
+    };
+    const std::vector<setup> setups = {
+        {"uniform, mixed radii", 20'000, dvec3(-1.0), dvec3(1.0, 0.5, 2.0), 0.005, 0.05, false},
+        {"clustered, equal radii", 9'000, dvec3(0.0), dvec3(4.0), 0.1, 0.1, true},
+        {"few items in a wide box (a 64-bucket table)", 50, dvec3(-50.0), dvec3(50.0), 0.5, 3.0, false},
+        {"thin slab (points on a wall)", 12'000, dvec3(0.0, 0.0, 0.0), dvec3(8.0, 6.0, 0.0), 0.02, 0.1, false},
+    };
+    std::uint64_t seed = 11;
+    for (const setup& s : setups) {
+        INFO(s.name << ", seed " << seed);
+        const items it = make_items(seed, s.n, s.lo, s.hi, s.r_min, s.r_max, s.clustered);
+        const auto queries = make_queries(seed + 1000, it, s.lo, s.hi, s.r_max, 3'000);
+        const hash_grid one(it.centres, it.radii, 1);
+        double largest = 0.0; // the cell is twice the largest valid radius (the 2 x 2 x 2 cells claim)
+        for (std::size_t i = 0; i < it.radii.size(); ++i)
+            if (is_finite(it.centres[i]) && std::isfinite(it.radii[i]) && it.radii[i] > 0.0) largest = std::max(largest, it.radii[i]);
+        CHECK(one.cell_size() == 2.0 * largest);
+        check_queries(one, it, queries);
+        for (const unsigned threads : {2u, 3u}) {
+            INFO(threads << " threads");
+            const hash_grid many(it.centres, it.radii, threads);
+            for (const dvec3& x : queries) {
+                const auto a = one.candidates(x), b = many.candidates(x);
+                REQUIRE(std::vector<std::uint32_t>(a.begin(), a.end()) == std::vector<std::uint32_t>(b.begin(), b.end()));
+            }
+        }
+        ++seed;
+    }
+}
+
+TEST_CASE("hash_grid: a rebuild into a used grid lists what a fresh grid lists", "[render][hash_grid][brute-force]") {
+    INFO("seeds 21, 22");
+    const items big = make_items(21, 30'000, dvec3(0.0), dvec3(3.0), 0.01, 0.08, false);
+    const items small = make_items(22, 5'000, dvec3(-1.0), dvec3(1.0), 0.02, 0.2, true);
+    hash_grid reused(big.centres, big.radii, 2);
+    reused.build(small.centres, small.radii, 2); // fewer items, a smaller table, larger radii
+    const auto queries = make_queries(23, small, dvec3(-1.0), dvec3(1.0), 0.2, 2'000);
+    check_queries(reused, small, queries);
+    const hash_grid fresh(small.centres, small.radii, 1);
+    for (const dvec3& x : queries) {
+        const auto a = reused.candidates(x), b = fresh.candidates(x);
+        REQUIRE(std::vector<std::uint32_t>(a.begin(), a.end()) == std::vector<std::uint32_t>(b.begin(), b.end()));
+    }
+    reused.build(big.centres, big.radii, 1); // and back up
+    check_queries(reused, big, make_queries(24, big, dvec3(0.0), dvec3(3.0), 0.08, 1'000));
+}
+
+TEST_CASE("hash_grid: no valid item, or a non-finite query, has no candidates", "[render][hash_grid]") {
+    const std::vector<dvec3> centres = {dvec3(0.0), dvec3(1.0), dvec3(std::numeric_limits<double>::infinity())};
+    const std::vector<double> radii = {0.0, -1.0, 1.0};
+    hash_grid g(centres, radii, 2);
+    CHECK(g.candidates(dvec3(0.0)).empty());
+    CHECK(g.cell_size() == 0.0);
+    g.build(std::vector<dvec3>{dvec3(0.0)}, std::vector<double>{1.0});
+    CHECK(g.candidates(dvec3(0.5)).size() == 1);
+    CHECK(g.candidates(dvec3(std::numeric_limits<double>::quiet_NaN())).empty());
+    g.build({}, {});
+    CHECK(g.candidates(dvec3(0.0)).empty());
+}
