@@ -31,8 +31,9 @@
 /// a fixed point would need a scale per scene and could overflow or lose the small ones; the
 /// ordered merge costs a log per batch (bounded: a wave of 16 batches a thread at a time).
 /// Every stage runs on `threads` threads: the camera pass by rows, the photons by batches, the merge
-/// by pixel ranges (each batch's log is split by the threads' pixel ranges as it is traced,
-/// `sppm_split_log`, and thread t adds, in batch order and log order, only its pixels' splats: the
+/// by pixel ranges (each batch's log is split into 4 pixel ranges a thread as it is traced,
+/// `sppm_split_log`, and the thread that takes range t adds, in batch order and log order, only
+/// its pixels' splats: the
 /// same sums in the same order, so the same bits), the update by pixels, the grid by item ranges.
 ///
 /// Sharded (several processes, rendering-notes "Past one machine"; sppm_wire.hpp): instead of
@@ -331,9 +332,11 @@ private:
         });
     }
 
-    /// The hash grid over this iteration's visible points, each with its pixel's radius.
+    /// The hash grid over this iteration's visible points, each with its pixel's radius (rebuilt
+    /// into the last iteration's memory).
     void build_grid() {
-        parallel_for(radius_.size(), shared_.threads, 1 << 14, [&](std::size_t begin, std::size_t end) {
+        // Chunks of 4096 pixels: 19 at 320 x 240, so 2 threads end within a chunk of each other.
+        parallel_for(radius_.size(), shared_.threads, 1 << 12, [&](std::size_t begin, std::size_t end) {
             for (std::size_t p = begin; p < end; ++p) {
                 radii_[p] = points_[p].mat ? radius_[p] : 0.0;
                 centres_[p] = points_[p].mat ? points_[p].position : dvec3(0.0);
@@ -380,10 +383,11 @@ private:
         });
     }
 
-    /// The split logs of a wave, in batch order, into Phi and M: thread t adds part t of each.
+    /// The split logs of a wave, in batch order, into Phi and M: a thread adds part t of each, for
+    /// the parts t it takes (their pixels are disjoint: no thread touches another's).
     void merge(std::span<const sppm_split_log> logs) {
         const std::size_t parts = logs.empty() ? 1 : logs.front().parts();
-        parallel_for(parts, unsigned(parts), 1, [&](std::size_t t, std::size_t) {
+        parallel_for(parts, threads(), 1, [&](std::size_t t, std::size_t) {
             for (const sppm_split_log& log : logs)
                 for (const sppm_splat& s : log.part(t)) {
                     phi_[s.pixel] += s.value;
@@ -433,8 +437,11 @@ private:
     void photon_pass(std::uint64_t key) {
         const std::size_t batches = batch_count();
         const std::size_t wave = std::size_t(threads()) * 16;
-        // Split by the threads' pixel ranges as they are traced (a wave small enough: one range).
-        const unsigned parts = options_.photons_per_iteration < 8192 ? 1u : threads();
+        // Split into pixel ranges as they are traced: 4 a thread, handed out to the threads as they
+        // come free, since the splats crowd into the lit pixels (mirror-caustic 320 x 240: 55 % of
+        // them in the lower half of the film, so 2 halves cap the merge at 1.8x). One range on
+        // one thread, or for a wave small enough.
+        const unsigned parts = options_.photons_per_iteration < 8192 || threads() == 1 ? 1u : 4 * threads();
         std::vector<sppm_split_log> logs(std::min(wave, batches), sppm_split_log(phi_.size(), parts));
         for (std::size_t b0 = 0; b0 < batches; b0 += wave) {
             const std::span<sppm_split_log> these(logs.data(), std::min(batches, b0 + wave) - b0);
