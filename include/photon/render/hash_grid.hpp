@@ -11,7 +11,8 @@
 /// - the cell size is twice the largest radius, so an item's box (side 2 r <= one cell) meets at
 ///   most 2 x 2 x 2 cells (3 a side where rounding puts an end just past a cell boundary): on
 ///   mirror-caustic 320 x 240 an item is listed in 6-8 cells, against 12-22 with a cell of the
-///   largest radius, for no more photon-pass time (docs/performance.md, "SPPM on threads");
+///   largest radius; a query then tests 34-37 candidates instead of 25-28, which did not show in
+///   the photon pass's processor time (docs/performance.md, "SPPM on threads");
 /// - the buckets are compressed rows (offsets into one array of item indices), built on threads
 ///   by a two-pass counting sort (per-range counts, a prefix sum, a scatter) into arrays that a
 ///   rebuild (`build`, once an SPPM iteration) reuses without allocating.
