@@ -4,7 +4,9 @@
 // change of load on a shared machine falls on both alike):
 // - baseline: rank 0 alone traces photon-shoot's keyed pass (spec bundle, N caustic + N global)
 //   with no sharing (the one-process code path) while rank 1 waits without spinning;
-// - shared: both ranks trace the same pass, each batch shared (photon::mpi::batch_exchange);
+// - shared: both ranks trace the same pass, each batch shared (photon::mpi::batch_exchange), the
+//   records gathered to rank 0 only, as photon-shoot-mpi shares it (`keep_records_at_root`);
+// - shared to all: the same, every rank receiving every record, as photon-render-mpi shares it;
 // and prints the medians of wall time and of processor time (every rank's, MPI's polling
 // included), the ratio, the bytes a rank sent per photon emitted (counted in the exchange), and
 // a ping-pong between ranks 0 and 1: the latency (half the round trip of 8 bytes) and the
@@ -134,9 +136,9 @@ int main(int argc, char** argv) {
     }
     const scene_t scene = photon::make_scene<scene_t>(photon::read_scene_file(scene_file));
     photon::mpi::batch_exchange exchange(MPI_COMM_WORLD, unsigned(threads));
-    std::vector<double> base_wall, base_cpu, shared_wall, shared_cpu;
-    pass_out base, shared;
-    std::uint64_t bytes_before = 0;
+    std::vector<double> base_wall, base_cpu, shared_wall, shared_cpu, all_wall, all_cpu;
+    pass_out base, shared, to_all;
+    std::uint64_t bytes_before = 0, rounds = 0;
     std::vector<double> exchange_seconds;
     for (unsigned long long r = 0; r < repeats; ++r) {
         MPI_Barrier(MPI_COMM_WORLD);
@@ -148,19 +150,36 @@ int main(int argc, char** argv) {
             base_cpu.push_back(cpu_seconds() - c0);
         }
         idle_barrier();
+        // Every record to every rank (photon-render-mpi's sharing).
+        {
+            exchange.keep_records_at_root(false);
+            MPI_Barrier(MPI_COMM_WORLD);
+            const double c0 = cpu_seconds();
+            const auto t0 = clock_type::now();
+            to_all = shoot(scene, caustic, global, unsigned(threads), &exchange);
+            MPI_Barrier(MPI_COMM_WORLD);
+            all_wall.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
+            double cpu = cpu_seconds() - c0, sum = 0;
+            MPI_Reduce(&cpu, &sum, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+            all_cpu.push_back(sum);
+        }
+        // The records to rank 0 only (photon-shoot-mpi's sharing).
+        exchange.keep_records_at_root(true);
         bytes_before = exchange.bytes_sent();
         const double waited_before = exchange.seconds_in_exchange();
+        const std::uint64_t rounds_before = exchange.rounds();
         MPI_Barrier(MPI_COMM_WORLD);
         const double c0 = cpu_seconds();
         const auto t0 = clock_type::now();
         shared = shoot(scene, caustic, global, unsigned(threads), &exchange);
         MPI_Barrier(MPI_COMM_WORLD);
         const double wall = std::chrono::duration<double>(clock_type::now() - t0).count();
-        double cpu = cpu_seconds() - c0, all_cpu = 0;
-        MPI_Reduce(&cpu, &all_cpu, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+        double cpu = cpu_seconds() - c0, sum = 0;
+        MPI_Reduce(&cpu, &sum, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
         exchange_seconds.push_back(exchange.seconds_in_exchange() - waited_before);
+        rounds = exchange.rounds() - rounds_before;
         shared_wall.push_back(wall);
-        shared_cpu.push_back(all_cpu);
+        shared_cpu.push_back(sum);
     }
     // Bytes of one shared pass, each rank's and in all.
     const double mine = double(exchange.bytes_sent() - bytes_before);
@@ -172,7 +191,8 @@ int main(int argc, char** argv) {
     const double big = double(1 << 22);
     const double bandwidth = big / ping_pong(rank, std::size_t(big), 50);
     if (rank != 0) return 0;
-    if (!same(base.caustic, shared.caustic) || !same(base.global, shared.global)) {
+    if (!same(base.caustic, shared.caustic) || !same(base.global, shared.global) ||
+        !same(base.caustic, to_all.caustic) || !same(base.global, to_all.global)) {
         std::fprintf(stderr, "mpi-bench: the shared pass's photons differ from one process's\n");
         return 1;
     }
@@ -181,14 +201,18 @@ int main(int argc, char** argv) {
                 "median of %llu\n",
                 scene_file.c_str(), caustic, global, static_cast<unsigned long long>(shared.emitted), threads, repeats);
     std::printf("1 rank  (no sharing)  wall %.4f s  cpu %.4f s\n", bw, median(base_cpu));
-    std::printf("2 ranks (shared)      wall %.4f s  cpu %.4f s (both ranks)\n", sw, median(shared_cpu));
-    std::printf("speed-up 2 ranks / 1 rank: %.3fx (wall); processor time ratio %.3f\n", bw / sw,
-                median(shared_cpu) / median(base_cpu));
-    std::printf("bytes sent per photon emitted: rank 0 %.2f, rank 1 %.2f, all %.2f (%zu-byte records, %llu "
-                "batches a rank)\n",
+    std::printf("2 ranks (shared, records to rank 0: photon-shoot-mpi)  wall %.4f s  cpu %.4f s (both ranks)\n", sw,
+                median(shared_cpu));
+    std::printf("2 ranks (shared, records to all: photon-render-mpi)   wall %.4f s  cpu %.4f s (both ranks)\n",
+                median(all_wall), median(all_cpu));
+    std::printf("speed-up 2 ranks / 1 rank: %.3fx (wall); processor time ratio %.3f (records to all: %.3fx, %.3f)\n",
+                bw / sw, median(shared_cpu) / median(base_cpu), bw / median(all_wall),
+                median(all_cpu) / median(base_cpu));
+    std::printf("bytes sent per photon emitted (records to rank 0): rank 0 %.2f, rank 1 %.2f, all %.2f (%zu-byte "
+                "records, %llu batches a rank)\n",
                 sent[0] / (double(shared.emitted) / 2), sent[1] / (double(shared.emitted) / 2),
                 (sent[0] + sent[1]) / double(shared.emitted), sizeof(photon::photon_t),
-                static_cast<unsigned long long>(exchange.rounds() / repeats));
+                static_cast<unsigned long long>(rounds));
     std::printf("time in the exchanges (median, waiting for the other rank included): rank 0 %.4f s, rank 1 "
                 "%.4f s, of %.4f s\n",
                 in_exchange[0], in_exchange[1], sw);

@@ -122,6 +122,9 @@ int run(const scene_type& scene, const settings& how, photon::examples::cluster&
                         ? " (not the assignment's single srand sequence: --threads 1 gives that)"
                         : "");
     }
+    // Rank 0 alone writes the photons: the other ranks need only the outcomes to stop alike, so
+    // their records go to rank 0 and no rank receives or copies records it will not use.
+    if (photon::batch_sharing* sharing = tracer.options().sharing) sharing->keep_records_at_root(true);
     phases.mark("tracer set-up");
 
     auto start = clock::now();

@@ -138,26 +138,37 @@ TEMPLATE_TEST_CASE("a pass shared by 1, 2, 3 processes is the one-process pass, 
                     REQUIRE(alone.stats.gave_up);
                 }
                 for (const unsigned ranks : {1u, 2u, 3u}) {
-                    for (const unsigned threads : {1u, 2u}) {
-                        INFO("lights " << s.lights().size() << ", policy " << int(w) << ", batch " << batch << ", "
-                                       << ranks << " ranks x " << threads << " threads, seed 5");
-                        photon::test::memory_group group(ranks, threads);
-                        std::vector<pass> got(ranks);
-                        const auto errors = group.run([&](unsigned r) {
-                            got[r] = run<TestType>(s, w, threads, batch, &group.at(r));
-                        });
-                        for (unsigned r = 0; r < ranks; ++r) {
-                            INFO("rank " << r);
-                            REQUIRE_FALSE(errors[r]);
-                            CHECK(same_records(got[r].records, alone.records));
-                            CHECK(got[r].emitted == alone.emitted);
-                            check_same_stats(got[r].stats, alone.stats);
+                    // Records to every process, and to process 0 only (photon-shoot's sharing: the
+                    // others take the same counts from the outcomes alone and hand over no records).
+                    for (const bool at_root : {false, true}) {
+                        for (const unsigned threads : {1u, 2u}) {
+                            INFO("lights " << s.lights().size() << ", policy " << int(w) << ", batch " << batch << ", "
+                                           << ranks << " ranks x " << threads << " threads, records "
+                                           << (at_root ? "at rank 0" : "everywhere") << ", seed 5");
+                            photon::test::memory_group group(ranks, threads);
+                            for (unsigned r = 0; r < ranks; ++r) group.at(r).keep_records_at_root(at_root);
+                            std::vector<pass> got(ranks);
+                            const auto errors = group.run([&](unsigned r) {
+                                got[r] = run<TestType>(s, w, threads, batch, &group.at(r));
+                            });
+                            for (unsigned r = 0; r < ranks; ++r) {
+                                INFO("rank " << r);
+                                REQUIRE_FALSE(errors[r]);
+                                if (at_root && r > 0) CHECK(got[r].records.empty());
+                                else CHECK(same_records(got[r].records, alone.records));
+                                CHECK(got[r].emitted == alone.emitted);
+                                check_same_stats(got[r].stats, alone.stats);
+                            }
+                            // What was sent covers at least every emitted photon's outcome (4 bytes)
+                            // and every taken record once (rank 0 sends none when they stay there).
+                            std::size_t sent = 0;
+                            for (unsigned r = 0; r < ranks; ++r) sent += group.sent(r);
+                            if (!at_root)
+                                CHECK(sent >= 4 * alone.stats.emitted +
+                                                   sizeof(photon::photon_t) * alone.records.size());
+                            else
+                                CHECK(sent >= 4 * alone.stats.emitted);
                         }
-                        // What was sent covers at least every emitted photon's outcome (4 bytes)
-                        // and every taken record once.
-                        std::size_t sent = 0;
-                        for (unsigned r = 0; r < ranks; ++r) sent += group.sent(r);
-                        CHECK(sent >= 4 * alone.stats.emitted + sizeof(photon::photon_t) * alone.records.size());
                     }
                 }
             }

@@ -2,7 +2,8 @@
 /// \file
 /// `photon::mpi::batch_exchange`: the `batch_sharing` of MPI ranks (trace/batch_sharing.hpp): each
 /// batch's bytes go to every rank (allgather: every rank then has every record, so every rank can
-/// build the same photon maps; photon-shoot's output is then rank 0's copy). It counts the bytes
+/// build the same photon maps), or, with `keep_records_at_root(true)` (photon-shoot, which writes
+/// from rank 0), the outcomes to every rank and the records to rank 0 only (a gather). It counts the bytes
 /// it sent, the batches and the time spent in the exchanges, for the scaling figures.
 #include <photon/mpi/collective.hpp>
 #include <photon/mpi/environment.hpp>
@@ -57,6 +58,14 @@ public:
         ++rounds_;
         const auto start = std::chrono::steady_clock::now();
         status_round(comm_, 0, mine, all, sizes);
+        waited_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+
+    void gather_to_root(std::span<const std::byte> mine, std::vector<std::byte>& all,
+                        std::vector<std::size_t>& sizes) override {
+        sent_ += mine.size();
+        const auto start = std::chrono::steady_clock::now();
+        status_round(comm_, 0, mine, all, sizes, destination::root);
         waited_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
 

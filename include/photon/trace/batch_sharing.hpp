@@ -15,7 +15,13 @@
 ///   `sharing_failure` on every process, the failed one too (it has told the others: it must not
 ///   report its failure again in another collective);
 /// - `workers()` is the same number on every process: batch sizes are chosen from it, never from
-///   a process's own thread count (a batch size changes nothing but speed, but all must agree).
+///   a process's own thread count (a batch size changes nothing but speed, but all must agree);
+/// - with `keep_records_at_root(true)` (set alike on every process, before a pass; for a program
+///   whose process 0 alone uses the records, as photon-shoot writes from rank 0) `all_gather`
+///   carries only the outcomes, and a second collective, `gather_to_root`, brings the records of
+///   processes 1.. to process 0 alone: every process still reaches the same stop with the same
+///   `pass_stats`, process 0 has every record, and the others' passes hand over no records (they
+///   neither receive, copy nor keep the records they would not use).
 #include <cstddef>
 #include <span>
 #include <stdexcept>
@@ -50,6 +56,21 @@ public:
     /// Throws `sharing_failure` on every process when any process failed.
     virtual void all_gather(std::span<const std::byte> mine, std::string_view failure, std::vector<std::byte>& all,
                             std::vector<std::size_t>& sizes) = 0;
+    /// Collective, after an `all_gather` that succeeded on every process: process 0 receives every
+    /// process's bytes concatenated in rank order (`all`, `sizes`); the others' `all` is unspecified.
+    /// By default an `all_gather` (a group that cannot send to one process only).
+    virtual void gather_to_root(std::span<const std::byte> mine, std::vector<std::byte>& all,
+                                std::vector<std::size_t>& sizes) {
+        all_gather(mine, {}, all, sizes);
+    }
+
+    /// Whether only process 0 receives the records (see the file comment); false by default.
+    [[nodiscard]] bool records_at_root_only() const noexcept { return root_only_; }
+    /// Sets it (on every process alike, between passes).
+    void keep_records_at_root(bool on) noexcept { root_only_ = on; }
+
+private:
+    bool root_only_ = false;
 };
 
 /// The first chunk of process `rank` when `chunks` chunks are shared by `ranks` processes

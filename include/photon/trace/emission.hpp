@@ -19,7 +19,9 @@
 ///   its contiguous share of each batch's chunks and the outcomes and records are exchanged as
 ///   bytes (4 bytes an outcome, then the records' bytes), so every process takes the same outcomes
 ///   in the same index order: the same records, bits and counts as one process. Records must be
-///   trivially copyable. Without `sharing` the loop is the one-process loop, untouched.
+///   trivially copyable. When the sharing keeps the records at process 0 only, the other
+///   processes count what they take and `take` gets no records there (the same counts, photon
+///   number and stats). Without `sharing` the loop is the one-process loop.
 /// Give-up bounds (both count emitted photons by index, in both modes, so they hold alike): a
 /// light whose rule asks for N records stops when it has emitted `give_up_after` photons and
 /// recorded none, or `max_emitted_per_record * max(N, 1)` photons; `pass_stats::note` says so.
@@ -98,7 +100,7 @@ public:
 
     /// Photons taken (emitted) so far; the next index is this one.
     [[nodiscard]] std::uint64_t emitted() const noexcept { return emitted_; }
-    [[nodiscard]] std::size_t taken() const noexcept { return records_->size(); }
+    [[nodiscard]] std::size_t taken() const noexcept { return count_only_ ? counted_ : records_->size(); }
     [[nodiscard]] const stop_rule& rule() const noexcept { return rule_; }
 
     /// True when the light must stop before emitting the next photon (with a note in the pass's
@@ -122,6 +124,10 @@ public:
         return r;
     }
 
+    /// From now on only counts the records it takes and keeps none (a shared pass's process that
+    /// does not receive the records: batch_sharing.hpp); `from` is then not read.
+    void count_only() noexcept { count_only_ = true; }
+
     /// Takes one path that ended with `end` and whose records are [first, first + n) of `from`
     /// (none past the rule's record target).
     void take(path_end end, const std::vector<Record>& from, std::size_t first, std::size_t n) {
@@ -129,17 +135,23 @@ public:
         stats_->count(end);
         const std::size_t room = static_cast<std::size_t>(
             std::min<std::uint64_t>(n, rule_.records - std::min<std::uint64_t>(rule_.records, taken())));
+        if (count_only_) {
+            counted_ += room;
+            return;
+        }
         records_->insert(records_->end(), from.begin() + static_cast<std::ptrdiff_t>(first),
                          from.begin() + static_cast<std::ptrdiff_t>(first + room));
     }
 
-    /// Takes n paths at once, with the path-end counts `ends` and the records `from`, when taking
-    /// them one by one could not stop the light inside them; returns false (nothing taken) otherwise.
-    bool take_whole(std::uint64_t n, const pass_stats& ends, const std::vector<Record>& from) {
-        if (!(taken() + from.size() < rule_.records && n <= room())) return false;
+    /// Takes n paths at once, with the path-end counts `ends` and the `records` records `from`,
+    /// when taking them one by one could not stop the light inside them; returns false (nothing
+    /// taken) otherwise.
+    bool take_whole(std::uint64_t n, const pass_stats& ends, const std::vector<Record>& from, std::size_t records) {
+        if (!(taken() + records < rule_.records && n <= room())) return false;
         emitted_ += n;
         stats_->add_ends(ends);
-        records_->insert(records_->end(), from.begin(), from.end());
+        if (count_only_) counted_ += records;
+        else records_->insert(records_->end(), from.begin(), from.end());
         return true;
     }
 
@@ -162,6 +174,8 @@ private:
     std::uint64_t give_up_after_;
     std::uint64_t cap_ = stop_rule::unlimited;
     std::uint64_t emitted_ = 0;
+    bool count_only_ = false;
+    std::size_t counted_ = 0;
     pass_stats* stats_;
     std::vector<Record>* records_;
 };
@@ -216,6 +230,10 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                     throw std::invalid_argument("photon::emit_photons: a shared pass needs trivially copyable records");
             }
             detail::share_buffers share;
+            // Records a chunk, where this process keeps only its own chunks' records (else empty).
+            std::vector<std::size_t> counts;
+            if (settings.sharing != nullptr && settings.sharing->records_at_root_only() && settings.sharing->rank() != 0)
+                e.count_only();
             // Each index's outcome; each chunk's records in index order (only those are kept: most
             // caustic photons are discarded) and its path-end counts.
             std::vector<outcome> ends;
@@ -269,13 +287,14 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                     parallel_for(ends.size(), threads, chunk, trace_chunk);
                 } else if constexpr (std::is_trivially_copyable_v<Record>) {
                     detail::trace_shared(*settings.sharing, chunks, chunk, threads, trace_chunk, ends, kept, tallies,
-                                         share);
+                                         share, counts);
                 }
                 // Take the outcomes in index order, as the sequential loop would. A chunk that
                 // cannot complete the rule nor cross a bound is taken whole; otherwise path by path.
                 for (std::size_t c = 0; c < chunks && !e.done(); ++c) {
                     const std::size_t begin = c * chunk, end = std::min(ends.size(), begin + chunk);
-                    if (e.take_whole(end - begin, tallies[c], kept[c])) continue;
+                    if (e.take_whole(end - begin, tallies[c], kept[c], counts.empty() ? kept[c].size() : counts[c]))
+                        continue;
                     std::size_t at = 0;
                     for (std::size_t j = begin; j < end && !e.done(); ++j) {
                         e.take(ends[j].end, kept[c], at, ends[j].records);
@@ -286,7 +305,7 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
             }
         }
         stats.emitted += e.emitted();
-        stats.stored += records.size();
+        stats.stored += e.taken(); // records.size(), or what a process that keeps none counted
         take(k, records, e.emitted());
     }
 }

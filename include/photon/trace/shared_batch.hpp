@@ -5,7 +5,9 @@
 /// every other process's chunks from what they sent. Wire format of one process's part of a
 /// batch: its photons' outcomes in index order, 4 bytes each (little-endian as the machine's:
 /// records << 3 | path_end), then its chunks' records in chunk order, as the records' bytes.
-/// Every process receives the same bytes, so every process that finds them malformed throws alike.
+/// Every process receives the same bytes, so every process that finds them malformed throws alike
+/// (records kept at the root: their message reaches process 0 alone, which throws alone and tells
+/// the others at their next collective, as a failed program does).
 /// The processes must run the same build on machines of one byte order (as mpirun runs them).
 #include <photon/core/parallel.hpp>
 #include <photon/trace/batch_sharing.hpp>
@@ -30,32 +32,46 @@ struct path_outcome {
 
 /// What a shared pass keeps between batches (its send and receive buffers).
 struct share_buffers {
-    std::vector<std::byte> mine, all;
+    std::vector<std::byte> mine, all, records;
     std::vector<std::size_t> sizes;
 };
 
 /// A shared batch: traces this process's chunks [share_begin(rank), share_begin(rank + 1)) on
 /// `threads` threads with `trace_chunk`, sends their outcomes (each packed in 4 bytes: records << 3
 /// | end) and records, and fills `ends`, `kept` and `tallies` of every other process's chunks
-/// from what they sent, so that all of the batch is known on every process.
+/// from what they sent, so that all of the batch is known on every process. When the sharing keeps
+/// the records at process 0 (`records_at_root_only`), the outcomes go to every process and the
+/// records to process 0 alone: process 0 sends no records (it has its own), and on the other
+/// processes `counts[c]` is chunk c's record count while `kept` holds only their own chunks'
+/// records (`counts` is left empty wherever `kept` is complete).
 template <class Record, class TraceChunk>
 void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk, unsigned threads,
                   const TraceChunk& trace_chunk, std::vector<path_outcome>& ends,
-                  std::vector<std::vector<Record>>& kept, std::vector<pass_stats>& tallies, share_buffers& buffers) {
+                  std::vector<std::vector<Record>>& kept, std::vector<pass_stats>& tallies, share_buffers& buffers,
+                  std::vector<std::size_t>& counts) {
     static_assert(std::is_trivially_copyable_v<Record>, "photon::emit_photons: shared records must be trivially copyable");
     const unsigned ranks = sharing.ranks(), rank = sharing.rank();
+    const bool at_root = sharing.records_at_root_only();
     const auto index_of = [&](std::size_t c) { return std::min(ends.size(), c * chunk); };
     const std::size_t c0 = share_begin(chunks, rank, ranks), c1 = share_begin(chunks, rank + 1, ranks);
     std::string failure;
     buffers.mine.clear();
+    buffers.records.clear();
+    counts.clear();
     try {
         const std::size_t base = index_of(c0);
         parallel_for(index_of(c1) - base, threads, chunk,
                      [&](std::size_t b, std::size_t e) { trace_chunk(base + b, base + e); });
-        // The message: the outcomes, then the records chunk by chunk.
+        // The message: the outcomes, then the records chunk by chunk (in their own message, to
+        // process 0 alone, when the records stay at the root: none from process 0 itself).
         std::size_t records = 0;
-        for (std::size_t c = c0; c < c1; ++c) records += kept[c].size();
-        buffers.mine.resize((index_of(c1) - base) * 4 + records * sizeof(Record));
+        const bool send_records = !at_root || rank != 0;
+        if (send_records)
+            for (std::size_t c = c0; c < c1; ++c) records += kept[c].size();
+        std::vector<std::byte>& record_bytes = at_root ? buffers.records : buffers.mine;
+        const std::size_t outcome_bytes = (index_of(c1) - base) * 4;
+        buffers.mine.resize(outcome_bytes + (at_root ? 0 : records * sizeof(Record)));
+        if (at_root) buffers.records.resize(records * sizeof(Record));
         std::byte* at = buffers.mine.data();
         for (std::size_t j = base; j < index_of(c1); ++j, at += 4) {
             if (ends[j].records >= (1u << 29))
@@ -63,7 +79,8 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
             const std::uint32_t packed = (ends[j].records << 3) | static_cast<std::uint32_t>(ends[j].end);
             std::memcpy(at, &packed, 4);
         }
-        for (std::size_t c = c0; c < c1; ++c) {
+        at = record_bytes.data() + (at_root ? 0 : outcome_bytes);
+        for (std::size_t c = c0; c < c1 && send_records; ++c) {
             if (!kept[c].empty()) std::memcpy(at, kept[c].data(), kept[c].size() * sizeof(Record));
             at += kept[c].size() * sizeof(Record);
         }
@@ -77,17 +94,20 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     // same sharing_failure: none may go on to another collective the others will not reach.
     sharing.all_gather(buffers.mine, failure, buffers.all, buffers.sizes);
     if (!failure.empty()) throw sharing_failure(rank, failure); // for a sharing that did not throw
-    // Every other process's chunks, from its bytes.
+    // Every other process's outcomes (and, with the records in the same message, its records).
+    if (at_root && rank != 0) counts.assign(chunks, 0);
     const std::byte* from = buffers.all.data();
     for (unsigned r = 0; r < ranks; ++r) {
         const std::size_t b0 = share_begin(chunks, r, ranks), b1 = share_begin(chunks, r + 1, ranks);
         const std::byte* end_of_rank = from + buffers.sizes[r];
         if (r == rank) {
+            for (std::size_t c = b0; c < b1 && !counts.empty(); ++c) counts[c] = kept[c].size();
             from = end_of_rank;
             continue;
         }
         const std::size_t n = index_of(b1) - index_of(b0);
-        if (buffers.sizes[r] < n * 4) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
+        if (buffers.sizes[r] < n * 4 || (at_root && buffers.sizes[r] != n * 4))
+            throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
         for (std::size_t j = index_of(b0); j < index_of(b1); ++j, from += 4) {
             std::uint32_t packed = 0;
             std::memcpy(&packed, from, 4);
@@ -102,12 +122,33 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
                 records += ends[j].records;
                 tally.count(ends[j].end);
             }
+            tallies[c] = tally;
+            if (at_root) {
+                if (rank == 0) kept[c].resize(records); // filled from the records' message below
+                else counts[c] = records;
+                continue;
+            }
             if (std::size_t(end_of_rank - from) < records * sizeof(Record))
                 throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
             kept[c].resize(records);
             if (records > 0) std::memcpy(kept[c].data(), from, records * sizeof(Record));
             from += records * sizeof(Record);
-            tallies[c] = tally;
+        }
+        if (from != end_of_rank) throw std::runtime_error("photon::emit_photons: a process sent extra bytes");
+    }
+    if (!at_root) return;
+    // The records, to process 0 alone (every process got the same outcomes, so all are here).
+    sharing.gather_to_root(buffers.records, buffers.all, buffers.sizes);
+    if (rank != 0) return;
+    from = buffers.all.data();
+    for (unsigned r = 1; r < ranks; ++r) {
+        const std::byte* end_of_rank = from + buffers.sizes[r];
+        for (std::size_t c = share_begin(chunks, r, ranks); c < share_begin(chunks, r + 1, ranks); ++c) {
+            const std::size_t bytes = kept[c].size() * sizeof(Record);
+            if (std::size_t(end_of_rank - from) < bytes)
+                throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
+            if (bytes > 0) std::memcpy(kept[c].data(), from, bytes);
+            from += bytes;
         }
         if (from != end_of_rank) throw std::runtime_error("photon::emit_photons: a process sent extra bytes");
     }
