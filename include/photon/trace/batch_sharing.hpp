@@ -6,8 +6,10 @@
 ///
 /// Contract (every process of the group, in the same order):
 /// - `emit_photons` cuts each keyed batch into its chunks of consecutive indices; process r of R
-///   traces only the chunks [C r / R, C (r + 1) / R) of a batch of C chunks (contiguous ranges, in
-///   rank order: the union is the batch, in index order);
+///   traces only a contiguous range of them, in rank order (the union is the batch, in index
+///   order): [C r / R, C (r + 1) / R) of a batch of C chunks for the first batch of a light, then
+///   ranges in proportion to each process's speed in the last batch, which each sends with its
+///   outcomes (shared_batch.hpp, `split_batch`: every process computes the same ranges);
 /// - it then calls `all_gather` once a batch with its chunks' outcomes and records as bytes, and
 ///   gets every process's bytes back in rank order; so every process runs the same take loop over
 ///   the same outcomes, reaches the same stop and has the same records and `pass_stats`;

@@ -3,8 +3,9 @@
 /// The shared side of `emit_photons`' keyed batch (emission.hpp, batch_sharing.hpp): this
 /// process traces its contiguous chunks, sends their outcomes and records as bytes, and fills in
 /// every other process's chunks from what they sent. Wire format of one process's part of a
-/// batch: its photons' outcomes in index order, 4 bytes each (little-endian as the machine's:
-/// records << 3 | path_end), then its chunks' records in chunk order, as the records' bytes.
+/// batch: 8 bytes of its busy seconds (a double: the next batch's split, `split_batch`), its
+/// photons' outcomes in index order, 4 bytes each (little-endian as the machine's: records << 3 |
+/// path_end), then its chunks' records in chunk order, as the records' bytes.
 /// Every process receives the same bytes, so every process that finds them malformed throws alike
 /// (records kept at the root: their message reaches process 0 alone, which throws alone and tells
 /// the others at their next collective, as a failed program does).
@@ -14,6 +15,8 @@
 #include <photon/trace/pass_stats.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -30,11 +33,55 @@ struct path_outcome {
     path_end end;
 };
 
-/// What a shared pass keeps between batches (its send and receive buffers).
+/// What a shared pass keeps between batches: its send and receive buffers, and how fast each
+/// process went in the last batch (chunks traced, seconds busy), which every process received
+/// alike and from which every process computes the same shares of the next batch.
 struct share_buffers {
     std::vector<std::byte> mine, all, records;
     std::vector<std::size_t> sizes;
+    std::vector<double> busy;         ///< process r's seconds between its last two collectives
+    std::vector<std::size_t> traced;  ///< chunks process r traced in those seconds
+    std::vector<std::size_t> bounds;  ///< process r traces chunks [bounds[r], bounds[r + 1])
+    std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now(); ///< the last collective's end
 };
+
+/// Process r's chunks of a batch of `chunks` (bounds[r] to bounds[r + 1]): the even split of
+/// `share_begin` for the first batch; then in proportion to each process's speed in the last
+/// batch (chunks a busy second, its tracing and its serial work together: the records it copied,
+/// the take loop), so that a process with more work between batches, or a slower core, gets
+/// fewer chunks and nobody waits long in the collective. Every process computes it from the same
+/// received numbers, so all agree; the split changes nothing but speed (index order is kept).
+inline void split_batch(std::size_t chunks, unsigned ranks, share_buffers& b) {
+    b.bounds.assign(std::size_t(ranks) + 1, chunks);
+    std::vector<double> speed(ranks, 0.0);
+    double sum = 0;
+    unsigned known = 0;
+    for (unsigned r = 0; r < ranks && b.busy.size() == ranks; ++r)
+        if (b.traced[r] > 0 && b.busy[r] > 0 && std::isfinite(b.busy[r])) {
+            speed[r] = double(b.traced[r]) / b.busy[r];
+            sum += speed[r];
+            ++known;
+        }
+    if (known == 0) {
+        for (unsigned r = 0; r < ranks; ++r) b.bounds[r] = share_begin(chunks, r, ranks);
+        return;
+    }
+    // A process that traced nothing last time is given the mean speed of the others.
+    const double mean = sum / known;
+    sum = 0;
+    for (unsigned r = 0; r < ranks; ++r) {
+        if (speed[r] <= 0) speed[r] = mean;
+        speed[r] = std::clamp(speed[r], mean / 4, mean * 4); // one odd batch must not starve a process
+        sum += speed[r];
+    }
+    double before = 0;
+    for (unsigned r = 0; r < ranks; ++r) {
+        b.bounds[r] = std::min(chunks, static_cast<std::size_t>(std::llround(double(chunks) * before / sum)));
+        if (r > 0) b.bounds[r] = std::max(b.bounds[r], b.bounds[r - 1]);
+        before += speed[r];
+    }
+    b.bounds[0] = 0;
+}
 
 /// A shared batch: traces this process's chunks [share_begin(rank), share_begin(rank + 1)) on
 /// `threads` threads with `trace_chunk`, sends their outcomes (each packed in 4 bytes: records << 3
@@ -53,7 +100,8 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     const unsigned ranks = sharing.ranks(), rank = sharing.rank();
     const bool at_root = sharing.records_at_root_only();
     const auto index_of = [&](std::size_t c) { return std::min(ends.size(), c * chunk); };
-    const std::size_t c0 = share_begin(chunks, rank, ranks), c1 = share_begin(chunks, rank + 1, ranks);
+    split_batch(chunks, ranks, buffers);
+    const std::size_t c0 = buffers.bounds[rank], c1 = buffers.bounds[rank + 1];
     std::string failure;
     buffers.mine.clear();
     buffers.records.clear();
@@ -69,10 +117,13 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
         if (send_records)
             for (std::size_t c = c0; c < c1; ++c) records += kept[c].size();
         std::vector<std::byte>& record_bytes = at_root ? buffers.records : buffers.mine;
-        const std::size_t outcome_bytes = (index_of(c1) - base) * 4;
+        // 8 bytes first: this process's busy seconds since its last collective (for the split).
+        const std::size_t outcome_bytes = 8 + (index_of(c1) - base) * 4;
         buffers.mine.resize(outcome_bytes + (at_root ? 0 : records * sizeof(Record)));
         if (at_root) buffers.records.resize(records * sizeof(Record));
-        std::byte* at = buffers.mine.data();
+        const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - buffers.since).count();
+        std::memcpy(buffers.mine.data(), &busy, 8);
+        std::byte* at = buffers.mine.data() + 8;
         for (std::size_t j = base; j < index_of(c1); ++j, at += 4) {
             if (ends[j].records >= (1u << 29))
                 throw std::length_error("photon::emit_photons: a path appended more than 2^29 records");
@@ -94,19 +145,26 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     // same sharing_failure: none may go on to another collective the others will not reach.
     sharing.all_gather(buffers.mine, failure, buffers.all, buffers.sizes);
     if (!failure.empty()) throw sharing_failure(rank, failure); // for a sharing that did not throw
+    buffers.since = std::chrono::steady_clock::now();
+    buffers.busy.assign(ranks, 0.0);
+    buffers.traced.assign(ranks, 0);
     // Every other process's outcomes (and, with the records in the same message, its records).
     if (at_root && rank != 0) counts.assign(chunks, 0);
     const std::byte* from = buffers.all.data();
     for (unsigned r = 0; r < ranks; ++r) {
-        const std::size_t b0 = share_begin(chunks, r, ranks), b1 = share_begin(chunks, r + 1, ranks);
+        const std::size_t b0 = buffers.bounds[r], b1 = buffers.bounds[r + 1];
         const std::byte* end_of_rank = from + buffers.sizes[r];
+        if (buffers.sizes[r] < 8) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
+        std::memcpy(&buffers.busy[r], from, 8);
+        buffers.traced[r] = b1 - b0;
+        from += 8;
         if (r == rank) {
             for (std::size_t c = b0; c < b1 && !counts.empty(); ++c) counts[c] = kept[c].size();
             from = end_of_rank;
             continue;
         }
         const std::size_t n = index_of(b1) - index_of(b0);
-        if (buffers.sizes[r] < n * 4 || (at_root && buffers.sizes[r] != n * 4))
+        if (buffers.sizes[r] < 8 + n * 4 || (at_root && buffers.sizes[r] != 8 + n * 4))
             throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
         for (std::size_t j = index_of(b0); j < index_of(b1); ++j, from += 4) {
             std::uint32_t packed = 0;
@@ -139,11 +197,12 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     if (!at_root) return;
     // The records, to process 0 alone (every process got the same outcomes, so all are here).
     sharing.gather_to_root(buffers.records, buffers.all, buffers.sizes);
+    buffers.since = std::chrono::steady_clock::now(); // the wait for the root is not busy time
     if (rank != 0) return;
     from = buffers.all.data();
     for (unsigned r = 1; r < ranks; ++r) {
         const std::byte* end_of_rank = from + buffers.sizes[r];
-        for (std::size_t c = share_begin(chunks, r, ranks); c < share_begin(chunks, r + 1, ranks); ++c) {
+        for (std::size_t c = buffers.bounds[r]; c < buffers.bounds[r + 1]; ++c) {
             const std::size_t bytes = kept[c].size() * sizeof(Record);
             if (std::size_t(end_of_rank - from) < bytes)
                 throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
