@@ -42,6 +42,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -282,6 +283,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                     processes.all_gather(mine, all, sizes);
                 });
             photon::sppm_sent sent;
+            std::size_t state_sent = 0; // the state rounds' bytes (before each image written)
             const bool shared_run = processes.ranks() > 1;
             start = clock_type::now();
             double stops_used = 0.0;
@@ -295,6 +297,8 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                     const photon::sppm_sent now = photon::iterate_sharded(renderer, exchange);
                     sent.camera += now.camera;
                     sent.photons += now.photons;
+                    sent.camera_wait += now.camera_wait;
+                    sent.photon_wait += now.photon_wait;
                 } else {
                     renderer.iterate();
                 }
@@ -302,6 +306,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                 completed = done;
                 per = seconds_since(start) / done;
                 if (how.checkpoint > 0 && done % how.checkpoint == 0 && done < how.sppm.iterations) {
+                    if (shared_run) state_sent += photon::gather_state(renderer, exchange); // each rank owns only its rows
                     if (processes.root()) write_image(renderer.image(), stops_used);
                     written = done;
                 }
@@ -309,6 +314,15 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             bar.finish();
             const int done = renderer.iterations_done();
             const double total = seconds_since(start);
+            if (shared_run && done > 0 && written != done) state_sent += photon::gather_state(renderer, exchange);
+            // Each rank's stages (processor seconds) and waits in the rounds, for rank 0 to print.
+            std::vector<std::vector<std::byte>> stages;
+            if (shared_run) {
+                const photon::sppm_profile& pr = renderer.profile();
+                const double mine[7] = {pr.camera.cpu, pr.grid.cpu, pr.photons.cpu, pr.merge.cpu, pr.update.cpu,
+                                        sent.camera_wait, sent.photon_wait};
+                stages = exchange.all_gather(std::as_bytes(std::span(mine)));
+            }
             if (done > 0 && written != done && processes.root()) write_image(renderer.image(), stops_used);
             processes.check(); // under MPI: a rank that failed meets the others here (none is left waiting)
             const photon::dvec3 mean = renderer.image().mean();
@@ -321,10 +335,18 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                 const auto [b0, b1] = photon::share_range(batches, exchange.share());
                 const double pixels = double((row1 - row0) * std::size_t(view.width));
                 const double photons = double(std::min(how.sppm.photons_per_iteration, b1 * how.sppm.batch_size) - b0 * how.sppm.batch_size);
-                std::printf("exchange rank 0 of %u sent an iteration %.1f bytes a pixel of its %g (visible points, Ld) and "
-                            "%.1f bytes a photon of its %g (splats); it received every rank's\n",
+                std::printf("exchange rank 0 of %u sent an iteration %.1f bytes a pixel of its %g (visible points, radii) and "
+                            "%.1f bytes a photon of its %g (splats, a section an owner); and %.1f bytes a pixel once (its "
+                            "pixels' state, for the image)\n",
                             processes.ranks(), double(sent.camera) / done / pixels, pixels,
-                            double(sent.photons) / done / photons, photons);
+                            double(sent.photons) / done / photons, photons, double(state_sent) / pixels);
+                for (std::size_t r = 0; r < stages.size(); ++r) {
+                    double t[7] = {};
+                    if (stages[r].size() == sizeof t) std::memcpy(t, stages[r].data(), sizeof t);
+                    std::printf("stages   rank %zu: cpu s camera %.3f, grid %.3f, photons %.3f, merge %.3f, update %.3f; "
+                                "wall s in the camera rounds %.3f, photon rounds %.3f\n",
+                                r, t[0], t[1], t[2], t[3], t[4], t[5], t[6]);
+                }
             }
             if (done == 0) {
                 std::printf("wrote    nothing: interrupted before the first iteration ended\n");

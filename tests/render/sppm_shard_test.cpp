@@ -1,7 +1,9 @@
 // SPPM sharded across simulated processes (render/sppm.hpp "Sharded", render/sppm_wire.hpp): R
 // renderers in one process, each tracing its rank's rows and photon batches, exchanging the bytes
-// as MPI would (every rank receives every rank's part, in rank order), must end with exactly the
-// one-process image, radii and counts, on every rank, for R = 1, 2, 3 (and threads inside a rank).
+// as MPI would (every rank receives every rank's part, in rank order; each merges and updates only
+// the pixels of its rows), must end, after the state round, with exactly the one-process image,
+// radii and counts, on every rank, for R = 1, 2, 3 (and threads inside a rank). Before the state
+// round a rank's own pixels already hold the one-process state.
 // The comparison can fail: the same parts merged in another rank order give other bits. Malformed
 // parts are refused with an error, never read past their end. And the driver photon-render-mpi
 // uses (iterate_sharded, any_stops) over a blocking exchange between threads.
@@ -17,6 +19,8 @@
 
 #include <algorithm>
 #include <barrier>
+#include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <thread>
@@ -58,7 +62,8 @@ constexpr int iterations = 3;
 template <class Reorder>
 std::vector<sppm_renderer<scene_t>> run_ranks(const scene_t& s, unsigned ranks, std::vector<unsigned> threads,
                                               Reorder reorder, std::size_t* sent_camera = nullptr,
-                                              std::size_t* sent_photons = nullptr) {
+                                              std::size_t* sent_photons = nullptr,
+                                              std::vector<std::vector<double>>* own = nullptr) {
     std::vector<sppm_renderer<scene_t>> r;
     for (unsigned k = 0; k < ranks; ++k) r.emplace_back(s, *s.view(), options(), shared(threads[k % threads.size()]));
     for (int i = 0; i < iterations; ++i) {
@@ -71,6 +76,17 @@ std::vector<sppm_renderer<scene_t>> run_ranks(const scene_t& s, unsigned ranks, 
         if (sent_camera) *sent_camera = std::max(*sent_camera, camera[0].size());
         if (sent_photons) *sent_photons = std::max(*sent_photons, photons[0].size());
     }
+    if (own) {
+        // Each rank's own rows' pixels (its share of the film), before the state round.
+        for (unsigned k = 0; k < ranks; ++k) {
+            const std::size_t n = r[k].radii().size(), w = n / 48;
+            const std::size_t lo = share_range(48, {k, ranks}).first * w, hi = share_range(48, {k + 1, ranks}).first * w;
+            (*own)[k].assign(r[k].radii().begin() + std::ptrdiff_t(lo), r[k].radii().begin() + std::ptrdiff_t(hi));
+        }
+    }
+    std::vector<bytes> state(ranks);
+    for (unsigned k = 0; k < ranks; ++k) state[k] = r[k].own_state();
+    for (auto& each : r) each.take_state(state);
     return r;
 }
 
@@ -87,7 +103,8 @@ TEST_CASE("sppm sharded: R = 1, 2, 3 simulated ranks give the one-process bits o
         for (const std::vector<unsigned>& threads : {std::vector<unsigned>{1}, std::vector<unsigned>{2, 1, 3}}) {
             INFO(ranks << " ranks, rank 0 on " << threads[0] << " thread(s)");
             std::size_t camera_bytes = 0, photon_bytes = 0;
-            const auto r = run_ranks(s, ranks, threads, [](std::vector<bytes>&) {}, &camera_bytes, &photon_bytes);
+            std::vector<std::vector<double>> own(ranks);
+            const auto r = run_ranks(s, ranks, threads, [](std::vector<bytes>&) {}, &camera_bytes, &photon_bytes, &own);
             INFO("rank 0 sent " << camera_bytes << " camera bytes, " << photon_bytes << " photon bytes an iteration (most)");
             for (unsigned k = 0; k < ranks; ++k) {
                 INFO("rank " << k);
@@ -95,6 +112,9 @@ TEST_CASE("sppm sharded: R = 1, 2, 3 simulated ranks give the one-process bits o
                 CHECK(r[k].image() == expected);
                 CHECK(r[k].radii() == one.radii());
                 CHECK(r[k].counts() == one.counts());
+                const std::size_t w = 64, lo = share_range(48, {k, ranks}).first * w;
+                CHECK(own[k] == std::vector<double>(one.radii().begin() + std::ptrdiff_t(lo),
+                                                    one.radii().begin() + std::ptrdiff_t(lo + own[k].size())));
             }
         }
 }
@@ -111,23 +131,34 @@ TEST_CASE("sppm sharded: malformed or misordered parts are refused", "[render][s
     const scene_t s = cornell();
     sppm_renderer<scene_t> a(s, *s.view(), options(), shared(1)), b(s, *s.view(), options(), shared(1));
     CHECK_THROWS_AS(a.trace_photons({0, 2}), std::logic_error); // before take_camera
-    std::vector<bytes> camera{a.trace_camera({0, 2}), a.trace_camera({1, 2})};
+    CHECK_THROWS_AS(b.take_camera(std::vector<bytes>(2)), std::logic_error); // before its trace_camera
+    std::vector<bytes> camera{a.trace_camera({0, 2}), b.trace_camera({1, 2})};
     std::vector<bytes> swapped{camera[1], camera[0]};
     CHECK_THROWS_WITH(b.take_camera(swapped), Catch::Contains("out of order"));
     std::vector<bytes> missing{camera[0]};
     CHECK_THROWS_WITH(b.take_camera(missing), Catch::Contains("do not cover"));
     std::vector<bytes> cut = camera;
     cut[1].resize(cut[1].size() - 1);
-    CHECK_THROWS_WITH(b.take_camera(cut), Catch::Contains("ends early"));
+    CHECK_THROWS_WITH(a.take_camera(cut), Catch::Contains("ends early")); // a (rank 0) reads part 1
     a.take_camera(camera);
-    std::vector<bytes> photons{a.trace_photons({0, 2}), a.trace_photons({1, 2})};
-    REQUIRE(photons[0].size() > 8);
+    b.take_camera(camera);
+    std::vector<bytes> photons{a.trace_photons({0, 2}), b.trace_photons({1, 2})};
+    REQUIRE(photons[0].size() > 16);
+    std::uint64_t first_section = 0; // rank 0's section of rank 0's part: its splats' count, then them
+    std::memcpy(&first_section, photons[0].data(), sizeof first_section);
+    REQUIRE(first_section > 0);
     std::vector<bytes> longer = photons;
     longer[0].push_back(std::byte{0});
     CHECK_THROWS_WITH(a.take_photons(longer), Catch::Contains("left over"));
+    CHECK_THROWS_WITH(b.take_photons(longer), Catch::Contains("left over")); // rank 1 skips section 0, still checks the end
     std::vector<bytes> bad_pixel = photons;
     std::fill(bad_pixel[0].begin() + 8, bad_pixel[0].begin() + 12, std::byte{0xff}); // first splat's pixel
     CHECK_THROWS_WITH(a.take_photons(bad_pixel), Catch::Contains("out of"));
+    // A splat of rank 1's pixel in rank 0's section: refused by its reader (the sections are by owner).
+    std::vector<bytes> misplaced = photons;
+    const std::uint32_t last_pixel = 64 * 48 - 1;
+    std::memcpy(misplaced[0].data() + 8, &last_pixel, sizeof last_pixel);
+    CHECK_THROWS_WITH(a.take_photons(misplaced), Catch::Contains("out of [0, 1536)"));
 }
 
 namespace {
@@ -179,6 +210,7 @@ TEST_CASE("sppm sharded: iterate_sharded over a blocking exchange, ranks stoppin
                     thread_exchange e(h, k);
                     sppm_renderer<scene_t> r(s, *s.view(), options(), shared(1 + k % 2));
                     while (!any_stops(e, k + 1 == ranks && r.iterations_done() == 2)) sent[k] = iterate_sharded(r, e);
+                    (void)gather_state(r, e);
                     images[k] = r.image();
                     done[k] = r.iterations_done();
                 });

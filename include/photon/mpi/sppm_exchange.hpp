@@ -3,7 +3,8 @@
 /// `photon::mpi::sppm_rank_exchange`: the `sppm_exchange` (render/sppm_shard.hpp) of the ranks of a
 /// `process_group`: rank r of R takes share {r, R}, and each round is the group's all-gather (a
 /// status round: a rank that failed makes every rank throw `sharing_failure` at that round). So
-/// `iterate_sharded(renderer, exchange)` on every rank gives every rank the one-process state.
+/// `iterate_sharded(renderer, exchange)` on every rank gives every rank the one-process state of
+/// its own pixels, and `gather_state(renderer, exchange)` of every pixel.
 #include <photon/mpi/process_group.hpp>
 #include <photon/render/sppm_shard.hpp>
 #include <photon/render/sppm_wire.hpp>

@@ -164,38 +164,45 @@ public:
         report(0.0);
     }
 
-    /// Sharded step 1: the camera pass over this share's rows, as bytes (sppm_wire.hpp); changes
-    /// nothing here: `take_camera` applies every share's bytes, this one's included.
-    [[nodiscard]] std::vector<std::byte> trace_camera(sppm_share share) const
+    /// Sharded step 1: the camera pass over this share's rows, which this process owns (it alone
+    /// merges and updates their pixels): their visible points, Ld and beta kept here, and returned as
+    /// the bytes the other processes need for their photons (sppm_wire.hpp: no beta, no Ld, the radius).
+    [[nodiscard]] std::vector<std::byte> trace_camera(sppm_share share)
         requires scene_with_materials<Scene>
     {
         const auto [row0, row1] = share_range(std::size_t(view_.height), share);
         const std::size_t w = std::size_t(view_.width), first = row0 * w, count = (row1 - row0) * w;
-        std::vector<visible_point> pts(count);
-        std::vector<dvec3> ld(count, dvec3(0.0));
-        camera_rows(row0, row1, std::uint64_t(done_) + 1, [&](std::size_t p, const visible_point& vp, const dvec3& l) {
-            pts[p - first] = vp;
-            ld[p - first] = l;
+        timed(profile_.camera, [&] {
+            camera_rows(row0, row1, std::uint64_t(done_) + 1, [&](std::size_t p, const visible_point& vp, const dvec3& l) {
+                points_[p] = vp;
+                if (vp.mat) ld_[p] += l;
+            });
         });
+        share_ = share;
+        camera_traced_ = true;
+        camera_taken_ = false;
         const material* base = scene_->materials().data();
         wire_writer out;
-        out.reserve(16 + count * 124);
+        out.reserve(16 + count * camera_wire_bytes);
         out.put(std::uint64_t(first));
         out.put(std::uint64_t(count));
-        for (std::size_t i = 0; i < count; ++i) {
-            const visible_point& vp = pts[i];
+        for (std::size_t p = first; p < first + count; ++p) {
+            const visible_point& vp = points_[p];
             out.put(vp.mat ? std::uint32_t(vp.mat - base) : no_point);
             if (!vp.mat) continue;
-            for (const dvec3& v : {vp.position, vp.normal, vp.wo, vp.beta, ld[i]}) out.put(v);
+            for (const dvec3& v : {vp.position, vp.normal, vp.wo}) out.put(v);
+            out.put(radius_[p]);
         }
         return out.take();
     }
 
     /// Sharded step 2: every share's camera bytes, in rank order (they must cover the rows in
-    /// order): sets each pixel's visible point, adds its Ld, builds the hash grid.
+    /// order; this process's own part is checked, not read: `trace_camera` kept it): sets the other
+    /// pixels' visible points (without beta: only their owner uses it) and radii, builds the hash grid.
     void take_camera(std::span<const std::vector<std::byte>> parts)
         requires scene_with_materials<Scene>
     {
+        if (!camera_traced_) throw std::logic_error("sppm: take_camera before trace_camera");
         timed(profile_.camera, [&] {
             // The headers first (the parts must tile the film in order), then the parts on the threads:
             // each writes only its own pixels.
@@ -207,9 +214,11 @@ public:
                 first[r + 1] = first[r] + count;
             }
             if (first.back() != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
+            if (parts.size() != share_.ranks) throw std::runtime_error("sppm: a camera part a process expected");
             const auto& materials = scene_->materials();
             parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
                 for (std::size_t r = begin; r < end; ++r) {
+                    if (r == share_.rank) continue;
                     wire_reader in(parts[r], "camera part " + std::to_string(r));
                     (void)in.get<std::uint64_t>();
                     (void)in.get<std::uint64_t>();
@@ -222,8 +231,8 @@ public:
                             vp.position = in.get_vec();
                             vp.normal = in.get_vec();
                             vp.wo = in.get_vec();
-                            vp.beta = in.get_vec();
-                            ld_[p] += in.get_vec();
+                            radius_[p] = in.get<double>();
+                            if (!(radius_[p] > 0.0) || !std::isfinite(radius_[p])) in.fail("a radius not > 0");
                         }
                         points_[p] = vp;
                     }
@@ -235,32 +244,70 @@ public:
         camera_taken_ = true;
     }
 
-    /// Sharded step 3: this share's photon batches traced into splat logs, as bytes (after
-    /// `take_camera` of this iteration).
+    /// Sharded step 3: this share's photon batches traced into splat logs, as bytes: one section
+    /// per owning process, in rank order (sppm_wire.hpp; after `take_camera` of this iteration).
     [[nodiscard]] std::vector<std::byte> trace_photons(sppm_share share) {
         if (!camera_taken_) throw std::logic_error("sppm: trace_photons before take_camera");
         const std::uint64_t key = std::uint64_t(done_) + 1;
         const auto [b0, b1] = share_range(batch_count(), share);
         std::vector<std::vector<sppm_splat>> logs(b1 - b0);
         timed(profile_.photons, [&] { trace_batches(key, b0, std::span(logs)); });
-        return encode_splats(logs);
+        return encode_splats(logs, owner_bounds());
     }
 
-    /// Sharded step 4: every share's photon bytes, in rank order: merged into Phi and M in that
-    /// (batch) order, then the per-pixel update; the iteration is done.
+    /// Sharded step 4: every share's photon bytes, in rank order: this process's section of each,
+    /// merged in that (batch) order into its own pixels' Phi and M, then the per-pixel update (the
+    /// other pixels' M stays 0: they are their owners'); the iteration is done.
     void take_photons(std::span<const std::vector<std::byte>> parts) {
         if (!camera_taken_) throw std::logic_error("sppm: take_photons before take_camera");
+        const std::vector<std::size_t> bounds = owner_bounds();
         std::vector<std::vector<sppm_splat>> logs(parts.size());
         timed(profile_.merge, [&] {
             parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
                 for (std::size_t r = begin; r < end; ++r)
-                    logs[r] = decode_splats(parts[r], points_.size(), "photon part " + std::to_string(r));
+                    logs[r] = decode_splats(parts[r], bounds, share_.rank, "photon part " + std::to_string(r));
             });
             merge(logs);
         });
         timed(profile_.update, [&] { update(); });
-        camera_taken_ = false;
+        camera_taken_ = camera_traced_ = false;
         report(0.0);
+    }
+
+    /// Sharded, after any iteration: this process's own pixels' state (Ld, tau, radius, N), as bytes.
+    [[nodiscard]] std::vector<std::byte> own_state() const {
+        const auto [lo, hi] = own_pixels();
+        wire_writer out;
+        out.reserve(16 + (hi - lo) * state_wire_bytes);
+        out.put(std::uint64_t(lo));
+        out.put(std::uint64_t(hi - lo));
+        for (std::size_t p = lo; p < hi; ++p) {
+            out.put(ld_[p]);
+            out.put(tau_[p]);
+            out.put(radius_[p]);
+            out.put(n_[p]);
+        }
+        return out.take();
+    }
+
+    /// Sharded: every process's `own_state`, in rank order: afterwards this process holds every
+    /// pixel's state, the one-process state (for `image`, `radii`, `counts`).
+    void take_state(std::span<const std::vector<std::byte>> parts) {
+        std::size_t at = 0;
+        for (std::size_t r = 0; r < parts.size(); ++r) {
+            wire_reader in(parts[r], "state part " + std::to_string(r));
+            const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
+            if (first != at || count > radius_.size() - at) in.fail("pixels out of order or range");
+            for (std::size_t p = at; p < at + count; ++p) {
+                ld_[p] = in.get_vec();
+                tau_[p] = in.get_vec();
+                radius_[p] = in.get<double>();
+                n_[p] = in.get<double>();
+            }
+            in.finish();
+            at += count;
+        }
+        if (at != radius_.size()) throw std::runtime_error("sppm: the state parts do not cover the film");
     }
 
     /// Iterations run so far.
@@ -301,6 +348,21 @@ private:
 
     [[nodiscard]] unsigned threads() const noexcept {
         return std::max(1u, shared_.threads == 0 ? hardware_threads() : shared_.threads);
+    }
+
+    /// Pixel p is owned by process r when owner_bounds()[r] <= p < owner_bounds()[r + 1]: its rows.
+    [[nodiscard]] std::vector<std::size_t> owner_bounds() const {
+        std::vector<std::size_t> b(std::size_t(share_.ranks) + 1);
+        for (unsigned r = 0; r <= share_.ranks; ++r)
+            b[r] = share_range(std::size_t(view_.height), sppm_share{r, share_.ranks}).first * std::size_t(view_.width);
+        b.back() = radius_.size();
+        return b;
+    }
+
+    /// This process's own pixels [lo, hi) (its rows; all of them before any sharded step).
+    [[nodiscard]] std::pair<std::size_t, std::size_t> own_pixels() const {
+        const auto b = owner_bounds();
+        return {b[share_.rank], b[share_.rank + 1]};
     }
 
     [[nodiscard]] std::size_t batch_count() const noexcept {
@@ -503,7 +565,9 @@ private:
     render_options shared_;
     Bsdf bsdf_;
     int done_ = 0;
-    bool camera_taken_ = false; // sharded: take_camera ran this iteration
+    bool camera_traced_ = false; // sharded: trace_camera ran this iteration
+    bool camera_taken_ = false;  // sharded: take_camera ran this iteration
+    sppm_share share_{};         // sharded: this process's place (its rows are the pixels it owns)
     std::vector<double> radius_, n_;
     std::vector<dvec3> tau_, ld_, phi_;
     std::vector<std::uint64_t> m_;

@@ -8,12 +8,16 @@
 ///   process calls it the same number of times in the same order (a failure is the exchange's to
 ///   propagate: it throws on every process, never hangs one);
 /// - `iterate_sharded` is two rounds: the camera parts, then the photon parts; every process then
-///   holds the one-process state (the bits of `iterate()` on one process, any thread counts);
+///   holds the one-process state of the pixels it owns (its camera rows; the bits of `iterate()` on
+///   one process, any thread counts), and the visible points and radii of all;
+/// - `gather_state` is one round (before an image is written): every process then holds every
+///   pixel's one-process state;
 /// - `any_stops` is one round of a byte a process: so that all stop after the same iteration
 ///   (Ctrl-C reaches the ranks of an mpirun at different moments).
 #include <photon/render/sppm.hpp>
 #include <photon/render/sppm_wire.hpp>
 
+#include <chrono>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -71,8 +75,10 @@ private:
 
 /// The bytes one process sent in one sharded iteration.
 struct sppm_sent {
-    std::size_t camera = 0;  ///< its rows' visible points and Ld increments
-    std::size_t photons = 0; ///< its batches' splats
+    std::size_t camera = 0;  ///< its rows' visible points and radii
+    std::size_t photons = 0; ///< its batches' splats, by owner
+    double camera_wait = 0.0;  ///< seconds in the camera round (waiting for the slowest process included)
+    double photon_wait = 0.0;  ///< seconds in the photon round
 };
 
 /// One SPPM iteration of `r` shared through `e` (see the file comment); collective.
@@ -81,15 +87,34 @@ sppm_sent iterate_sharded(Renderer& r, E& e) {
     static_assert(sppm_exchange<E>, "photon::iterate_sharded: E must satisfy photon::sppm_exchange");
     const sppm_share s = e.share();
     sppm_sent sent;
+    const auto since = [](std::chrono::steady_clock::time_point t0) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     {
         const std::vector<std::byte> mine = r.trace_camera(s);
         sent.camera = mine.size();
-        r.take_camera(e.all_gather(mine));
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto parts = e.all_gather(mine);
+        sent.camera_wait = since(t0);
+        r.take_camera(parts);
     }
     const std::vector<std::byte> mine = r.trace_photons(s);
     sent.photons = mine.size();
-    r.take_photons(e.all_gather(mine));
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto parts = e.all_gather(mine);
+    sent.photon_wait = since(t0);
+    r.take_photons(parts);
     return sent;
+}
+
+/// Collective: after it every process holds every pixel's state (Ld, tau, r, N), the one-process
+/// state, so `image()`, `radii()`, `counts()` are one process's; returns the bytes this process sent.
+template <class Renderer, class E>
+std::size_t gather_state(Renderer& r, E& e) {
+    static_assert(sppm_exchange<E>, "photon::gather_state: E must satisfy photon::sppm_exchange");
+    const std::vector<std::byte> mine = r.own_state();
+    r.take_state(e.all_gather(mine));
+    return mine.size();
 }
 
 /// Collective: true on every process when any process passes `mine` = true.

@@ -6,16 +6,23 @@
 ///   (camera rows, photon batches): in rank order the shares are the items in order;
 /// - bytes are the host's (memcpy of IEEE doubles and fixed-width integers): every process of a run
 ///   is the same program on the same architecture, so a double arrives with its bits;
+/// - a process owns the pixels of its camera rows: it alone adds their Ld, merges their splats and
+///   updates their N, r, tau (its pixels' beta and Ld never travel);
 /// - a camera part: the first pixel and pixel count (u64 each), then per pixel a u32 material index
-///   (`no_point`: no visible point, nothing follows) and position, normal, wo, beta and the Ld
-///   increment (15 doubles): 124 bytes a pixel that has a visible point, 4 one that has none;
-/// - a photon part: the splat count (u64), then per splat the pixel (u32) and f Phi (3 doubles):
-///   28 bytes a splat, in the part's photon order;
+///   (`no_point`: no visible point, nothing follows) and position, normal, wo and the pixel's
+///   current radius (10 doubles, what the other processes' photons need): 84 bytes a pixel that has
+///   a visible point, 4 one that has none;
+/// - a photon part: per process r in rank order, a section of the splats on r's pixels: its splat
+///   count (u64), then per splat the pixel (u32) and f Phi (3 doubles): 28 bytes a splat, in the
+///   part's photon order; a process reads only its own section of each part;
+/// - a state part (once, before the image is written): the first pixel and count (u64 each), then
+///   per own pixel Ld, tau, r, N (8 doubles, 64 bytes);
 /// - a decoder checks sizes and indices and throws `std::runtime_error` on a malformed part.
 #include <photon/math/vec.hpp>
 #include <photon/render/sppm_events.hpp>
 #include <photon/trace/batch_sharing.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -88,6 +95,11 @@ public:
         const double x = get<double>(), y = get<double>(), z = get<double>();
         return {x, y, z};
     }
+    /// Skips `n` bytes.
+    void skip(std::size_t n) {
+        need(n);
+        at_ += n;
+    }
     /// Throws unless every byte was read.
     void finish() const {
         if (at_ != bytes_.size()) fail(std::to_string(bytes_.size() - at_) + " bytes left over");
@@ -108,33 +120,66 @@ private:
 
 /// Bytes a splat takes on the wire.
 inline constexpr std::size_t splat_wire_bytes = sizeof(std::uint32_t) + 3 * sizeof(double);
+/// Bytes a pixel with a visible point takes in a camera part.
+inline constexpr std::size_t camera_wire_bytes = sizeof(std::uint32_t) + 10 * sizeof(double);
+/// Bytes a pixel takes in a state part.
+inline constexpr std::size_t state_wire_bytes = 8 * sizeof(double);
 
-/// The photon part of splat logs (in order): their splats, concatenated.
-[[nodiscard]] inline std::vector<std::byte> encode_splats(std::span<const std::vector<sppm_splat>> logs) {
-    std::uint64_t count = 0;
-    for (const auto& log : logs) count += log.size();
-    wire_writer w;
-    w.reserve(sizeof count + count * splat_wire_bytes);
-    w.put(count);
+/// The photon part of splat logs (in order): for each owner r (pixels [bounds[r], bounds[r + 1])),
+/// in rank order, a section of its splats, concatenated in log order.
+[[nodiscard]] inline std::vector<std::byte> encode_splats(std::span<const std::vector<sppm_splat>> logs,
+                                                          std::span<const std::size_t> bounds) {
+    const std::size_t owners = bounds.size() - 1;
+    std::vector<std::uint64_t> count(owners, 0);
+    std::size_t all = 0;
     for (const auto& log : logs)
         for (const sppm_splat& s : log) {
-            w.put(s.pixel);
-            w.put(s.value);
+            ++count[std::size_t(std::upper_bound(bounds.begin() + 1, bounds.end() - 1, std::size_t(s.pixel)) - (bounds.begin() + 1))];
+            ++all;
         }
-    return w.take();
+    // Each splat written straight into its section: the sections' offsets from their counts.
+    std::vector<std::byte> out(owners * sizeof(std::uint64_t) + all * splat_wire_bytes);
+    std::vector<std::size_t> at(owners);
+    std::size_t offset = 0;
+    for (std::size_t r = 0; r < owners; ++r) {
+        std::memcpy(out.data() + offset, &count[r], sizeof count[r]);
+        at[r] = offset + sizeof count[r];
+        offset = at[r] + std::size_t(count[r]) * splat_wire_bytes;
+    }
+    for (const auto& log : logs)
+        for (const sppm_splat& s : log) {
+            const auto r = std::size_t(std::upper_bound(bounds.begin() + 1, bounds.end() - 1, std::size_t(s.pixel)) - (bounds.begin() + 1));
+            std::byte* to = out.data() + at[r];
+            std::memcpy(to, &s.pixel, sizeof s.pixel);
+            const double v[3] = {s.value.x, s.value.y, s.value.z};
+            std::memcpy(to + sizeof s.pixel, v, sizeof v);
+            at[r] += splat_wire_bytes;
+        }
+    return out;
 }
 
-/// The splats of a photon part, each pixel checked against `pixels`.
-[[nodiscard]] inline std::vector<sppm_splat> decode_splats(std::span<const std::byte> part, std::size_t pixels,
-                                                           const std::string& what) {
+/// The splats of owner `rank`'s section of a photon part (the owners' pixel `bounds` as in
+/// `encode_splats`), each pixel checked to be the owner's; the other sections are skipped (their
+/// sizes checked, so that the part ends where its last section does).
+[[nodiscard]] inline std::vector<sppm_splat> decode_splats(std::span<const std::byte> part, std::span<const std::size_t> bounds,
+                                                           unsigned rank, const std::string& what) {
     wire_reader r(part, what);
-    const auto count = r.get<std::uint64_t>();
-    if (count > part.size() / splat_wire_bytes) r.fail("claims " + std::to_string(count) + " splats");
-    std::vector<sppm_splat> out(static_cast<std::size_t>(count));
-    for (sppm_splat& s : out) {
-        s.pixel = r.get<std::uint32_t>();
-        if (s.pixel >= pixels) r.fail("pixel " + std::to_string(s.pixel) + " out of " + std::to_string(pixels));
-        s.value = r.get_vec();
+    std::vector<sppm_splat> out;
+    for (std::size_t owner = 0; owner + 1 < bounds.size(); ++owner) {
+        const auto count = r.get<std::uint64_t>();
+        if (count > part.size() / splat_wire_bytes) r.fail("claims " + std::to_string(count) + " splats");
+        if (owner != rank) {
+            r.skip(std::size_t(count) * splat_wire_bytes);
+            continue;
+        }
+        out.resize(static_cast<std::size_t>(count));
+        for (sppm_splat& s : out) {
+            s.pixel = r.get<std::uint32_t>();
+            if (s.pixel < bounds[owner] || s.pixel >= bounds[owner + 1])
+                r.fail("pixel " + std::to_string(s.pixel) + " out of [" + std::to_string(bounds[owner]) + ", " +
+                       std::to_string(bounds[owner + 1]) + ")");
+            s.value = r.get_vec();
+        }
     }
     r.finish();
     return out;
