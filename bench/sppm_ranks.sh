@@ -7,7 +7,9 @@
 # turns (1, 2, 1, 2, ...) so a change of load on a shared machine falls on both alike. Prints each
 # run's wall-clock and processor (user + sys, all ranks) seconds and its render stage (rank 0's
 # "render sppm ... in X s": after MPI start-up and the scene), then the medians, the speed-ups,
-# whether every image has the bytes of the 1-rank one, and rank 0's bytes sent an iteration.
+# whether every image has the bytes of the 1-rank one, rank 0's bytes sent an iteration, and each
+# rank's processor seconds per stage and wall seconds in the exchange rounds (of the last 2-rank run:
+# a round's wait is the other rank's lead, so the two ranks' waits show their imbalance).
 set -euo pipefail
 build=${1:?usage: sppm_ranks.sh BUILD_DIR [REPEATS] [-- ARGS]}
 repeats=${2:-5}
@@ -30,7 +32,7 @@ for ((i = 0; i < repeats; ++i)); do
     g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/log")
     c=$(awk "BEGIN {print $u + $s}")
     wall[$n]+="$r "; cpu[$n]+="$c "; stage[$n]+="$g "
-    [ "$n" = 2 ] && { grep '^exchange' "$tmp/log" > "$tmp/exchange" || true; cmp -s "$tmp/n1.pfm" "$tmp/n2.pfm" || same=no; }
+    [ "$n" = 2 ] && { grep -E '^(exchange|stages)' "$tmp/log" > "$tmp/exchange" || true; cmp -s "$tmp/n1.pfm" "$tmp/n2.pfm" || same=no; }
     printf 'run %2d, %d rank%s: %6.3f s wall, %6.3f s cpu, render stage %6.3f s\n' "$i" "$n" \
       "$([ "$n" = 1 ] && echo ' ' || echo s)" "$r" "$c" "$g"
   done

@@ -36,12 +36,14 @@
 /// same sums in the same order, so the same bits), the update by pixels, the grid by item ranges.
 ///
 /// Sharded (several processes, rendering-notes "Past one machine"; sppm_wire.hpp): instead of
-/// `iterate()`, every process calls `trace_camera(share)` (its contiguous rows), hands every
-/// process's bytes, in rank order, to `take_camera`, then `trace_photons(share)` (its contiguous
-/// batches) and every process's bytes, in rank order, to `take_photons`. Rank order is row order and
-/// batch order, so each process merges the same splats in the same order as one process does and
-/// holds the same per-pixel state: the image has the one-process bits on every rank. The transport
-/// (MPI, or threads in a test) is the caller's; nothing here knows it.
+/// `iterate()`, every process calls `trace_camera(share)` (its contiguous rows: the pixels it
+/// owns), hands every process's bytes, in rank order, to `take_camera` (the other rows' visible
+/// points and radii, for its photons' grid), then `trace_photons(share)` (its contiguous batches,
+/// their splats in a section an owner) and every process's bytes, in rank order, to `take_photons`:
+/// it merges its own section of each part into its own pixels and updates them. Rank order is batch
+/// order, so each owner merges its pixels' splats in the order one process does and holds their
+/// one-process state; `own_state` / `take_state` (one round, before an image) give every process
+/// every pixel's. The transport (MPI, or threads in a test) is the caller's; nothing here knows it.
 #include <photon/core/parallel.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/math/ray.hpp>
