@@ -166,3 +166,22 @@ TEST_CASE("hash_grid: no valid item, or a non-finite query, has no candidates", 
     g.build({}, {});
     CHECK(g.candidates(dvec3(0.0)).empty());
 }
+
+TEST_CASE("hash_grid: items 1e300 apart with radii of 1e-300 are each found, and only there", "[render][hash_grid]") {
+    // (q - lo) / cell is 1e600 here: infinite in double; the cell index is clamped, not converted.
+    // The unclamped conversion is undefined: -fsanitize=float-cast-overflow (not in GCC's
+    // 'undefined' set) stops this test on it ("inf is outside the range of ... 'long int'").
+    const std::vector<dvec3> centres{dvec3(0.0), dvec3(1e300, 0.0, -1e300), dvec3(-1e300, 1e300, 0.0)};
+    const std::vector<double> radii(centres.size(), 1e-300);
+    const hash_grid grid(centres, radii);
+    for (std::uint32_t i = 0; i < centres.size(); ++i) {
+        INFO("item " << i);
+        const auto found = grid.candidates(centres[i]);
+        REQUIRE(std::count(found.begin(), found.end(), i) == 1);
+        const std::size_t within =
+            std::size_t(std::count_if(found.begin(), found.end(), [&](std::uint32_t j) {
+                return glm::length(centres[j] - centres[i]) < radii[j];
+            }));
+        REQUIRE(within == 1);
+    }
+}

@@ -213,7 +213,11 @@ private:
     [[nodiscard]] std::array<std::int64_t, 3> cell_of(const dvec3& x) const noexcept {
         // Clamped a cell beyond the items' bounds: a far point maps to an edge cell, never overflows.
         const dvec3 q = glm::clamp(x, lo_ - dvec3(2 * cell_), hi_ + dvec3(2 * cell_));
-        const dvec3 g = glm::floor((q - lo_) / cell_);
+        // And at most 2^53 cells from lo_ (where doubles still count whole cells exactly): items
+        // a 10^300 apart with radii of 10^-300 would divide to infinity, and converting that to an
+        // integer is undefined. Both sides of a query meet the same clamp, so nothing is lost.
+        constexpr double most = 9007199254740992.0; // 2^53
+        const dvec3 g = glm::clamp(glm::floor((q - lo_) / cell_), dvec3(-most), dvec3(most));
         return {std::int64_t(g.x), std::int64_t(g.y), std::int64_t(g.z)};
     }
 
