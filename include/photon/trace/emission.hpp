@@ -286,7 +286,7 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                 if (settings.sharing == nullptr) {
                     parallel_for(ends.size(), threads, chunk, trace_chunk);
                 } else if constexpr (std::is_trivially_copyable_v<Record>) {
-                    detail::trace_shared(*settings.sharing, chunks, chunk, threads, trace_chunk, ends, kept, tallies,
+                    detail::trace_shared<Record>(*settings.sharing, chunks, chunk, threads, trace_chunk, ends, kept, tallies,
                                          share, counts);
                 }
                 // Take the outcomes in index order, as the sequential loop would. A chunk that

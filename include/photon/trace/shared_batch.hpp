@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -91,9 +92,12 @@ inline void split_batch(std::size_t chunks, unsigned ranks, share_buffers& b) {
 /// records to process 0 alone: process 0 sends no records (it has its own), and on the other
 /// processes `counts[c]` is chunk c's record count while `kept` holds only their own chunks'
 /// records (`counts` is left empty wherever `kept` is complete).
-template <class Record, class TraceChunk>
+/// (`trace_chunk` is type-erased: one instantiation a record type, not one a path function; with
+/// it a template, every emit_photons instantiation compiled its own copy: test_check's main file
+/// took 92 s under ASan instead of 60.)
+template <class Record>
 void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk, unsigned threads,
-                  const TraceChunk& trace_chunk, std::vector<path_outcome>& ends,
+                  const std::function<void(std::size_t, std::size_t)>& trace_chunk, std::vector<path_outcome>& ends,
                   std::vector<std::vector<Record>>& kept, std::vector<pass_stats>& tallies, share_buffers& buffers,
                   std::vector<std::size_t>& counts) {
     static_assert(std::is_trivially_copyable_v<Record>, "photon::emit_photons: shared records must be trivially copyable");
