@@ -87,23 +87,16 @@ sppm_sent iterate_sharded(Renderer& r, E& e) {
     static_assert(sppm_exchange<E>, "photon::iterate_sharded: E must satisfy photon::sppm_exchange");
     const sppm_share s = e.share();
     sppm_sent sent;
-    const auto since = [](std::chrono::steady_clock::time_point t0) {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    };
-    {
-        const std::vector<std::byte> mine = r.trace_camera(s);
-        sent.camera = mine.size();
+    // One round: this process's part out, every process's parts in, the bytes sent and the wait.
+    const auto round = [&](const std::vector<std::byte>& mine, std::size_t& bytes, double& wait) {
+        bytes = mine.size();
         const auto t0 = std::chrono::steady_clock::now();
-        const auto parts = e.all_gather(mine);
-        sent.camera_wait = since(t0);
-        r.take_camera(parts);
-    }
-    const std::vector<std::byte> mine = r.trace_photons(s);
-    sent.photons = mine.size();
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto parts = e.all_gather(mine);
-    sent.photon_wait = since(t0);
-    r.take_photons(parts);
+        auto parts = e.all_gather(mine);
+        wait = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return parts;
+    };
+    r.take_camera(round(r.trace_camera(s), sent.camera, sent.camera_wait));
+    r.take_photons(round(r.trace_photons(s), sent.photons, sent.photon_wait));
     return sent;
 }
 
