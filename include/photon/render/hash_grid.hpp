@@ -63,44 +63,41 @@ public:
         // A power of two >= n buckets, indexed by the top bits of a multiplicative hash (no division).
         while ((std::size_t(1) << bits_) < n) ++bits_;
         const std::size_t buckets = std::size_t(1) << bits_;
-        // A counting sort in two passes over T contiguous ranges of items. Pass 1: range t lists
-        // its items' buckets once (cells_[t], ends_[i]: where item i's end) and counts them per
-        // bucket (counts_[t * buckets + b]). Then every (bucket, range) gets a start, in bucket
-        // order, range order, and pass 2 writes each range's items there in index order, reading
-        // the buckets back instead of hashing again: a bucket lists its items in increasing index
-        // order, whatever T.
+        // A counting sort in two passes over T contiguous ranges of items. Pass 1: range t hashes
+        // its items once, counts them per bucket (counts_[t * buckets + b]) and lists each (bucket,
+        // item) entry in cells_[t * T + u], u being the owner of the bucket: the buckets are cut
+        // into T contiguous blocks, owner(b) = b T / 2^bits. Then every (bucket, range) gets a
+        // start, in bucket order, range order, and in pass 2 owner u writes the entries of its
+        // buckets, range by range in item order, reading them back instead of hashing again. So a
+        // bucket lists its items in increasing index order, whatever T, and each thread writes
+        // only its own block of items_: cut by item ranges instead, both threads' writes landed in
+        // the same cache lines (a bucket's range-0 and range-1 entries are neighbours), and the
+        // 2-thread build took as long as the 1-thread one (docs/performance.md, "SPPM on threads").
         counts_.resize(parts * buckets);
-        ends_.resize(n);
-        if (cells_.size() < parts) cells_.resize(parts);
-        const auto range = [&](std::size_t t) { return std::pair{n * t / parts, n * (t + 1) / parts}; };
+        if (cells_.size() < parts * parts) cells_.resize(parts * parts);
         each_part(parts, [&](std::size_t t) {
             std::uint32_t* count = counts_.data() + t * buckets;
             std::fill(count, count + buckets, 0u);
-            std::vector<std::uint32_t>& list = cells_[t];
-            list.clear();
-            const auto [i0, i1] = range(t);
-            for (std::size_t i = i0; i < i1; ++i) {
+            entry_list* lists = cells_.data() + t * parts;
+            for (std::size_t u = 0; u < parts; ++u) lists[u].entries.clear();
+            for (std::size_t i = n * t / parts, i1 = n * (t + 1) / parts; i < i1; ++i)
                 for_buckets(centres[i], radii[i], [&](std::size_t h) {
-                    list.push_back(std::uint32_t(h));
+                    lists[parts == 1 ? 0 : (h * parts) >> bits_].entries.push_back({std::uint32_t(h), std::uint32_t(i)});
                     ++count[h];
                 });
-                ends_[i] = std::uint32_t(list.size());
-            }
         });
         std::size_t total = 0;
-        for (std::size_t t = 0; t < parts; ++t) total += cells_[t].size();
+        for (std::size_t k = 0; k < parts * parts; ++k) total += cells_[k].entries.size();
         if (total >= std::numeric_limits<std::uint32_t>::max())
             throw std::length_error("photon::hash_grid: 2^32 (item, cell) entries or more");
         offsets_.resize(buckets + 1);
         prefix(parts, buckets);
         items_.resize(total);
-        each_part(parts, [&](std::size_t t) {
-            std::uint32_t* next = counts_.data() + t * buckets;
-            const std::uint32_t* list = cells_[t].data();
-            const auto [i0, i1] = range(t);
-            std::size_t k = 0;
-            for (std::size_t i = i0; i < i1; ++i)
-                for (; k < ends_[i]; ++k) items_[next[list[k]]++] = std::uint32_t(i);
+        each_part(parts, [&](std::size_t u) {
+            for (std::size_t t = 0; t < parts; ++t) {
+                std::uint32_t* next = counts_.data() + t * buckets;
+                for (const entry& e : cells_[t * parts + u].entries) items_[next[e.bucket]++] = e.item;
+            }
         });
     }
 
@@ -125,7 +122,7 @@ private:
         };
         std::vector<box> boxes(parts);
         each_part(parts, [&](std::size_t t) {
-            box& b = boxes[t];
+            box b; // local, written back once: neighbouring boxes share a cache line
             for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
                 if (!valid(centres[i], radii[i])) continue;
                 b.largest = std::max(b.largest, radii[i]);
@@ -134,6 +131,7 @@ private:
                 b.hi = glm::max(b.hi, centres[i]);
                 b.any = true;
             }
+            boxes[t] = b;
         });
         bool any = false; // min and max are exact: the parts' order does not matter
         for (const box& b : boxes) {
@@ -234,9 +232,17 @@ private:
     std::vector<std::uint32_t> offsets_; // bucket b lists items_[offsets_[b], offsets_[b + 1])
     std::vector<std::uint32_t> items_;
     // The build's scratch, kept for the next build:
-    std::vector<std::uint32_t> counts_;             // parts x buckets: a range's count, then its next slot
-    std::vector<std::vector<std::uint32_t>> cells_; // range t's items' buckets, in item order
-    std::vector<std::uint32_t> ends_;               // item i's buckets end at cells_[t][ends_[i]]
+    struct entry {
+        std::uint32_t bucket, item;
+    };
+    // A list a cache line: pass 1 writes a list's end pointer at every entry, and lists of
+    // different threads sharing a line bounced it between the cores (the 2-thread pass 1 took
+    // 1.3x the 1-thread one's time for half the items each).
+    struct alignas(64) entry_list {
+        std::vector<entry> entries;
+    };
+    std::vector<std::uint32_t> counts_; // parts x buckets: a range's count, then its next slot
+    std::vector<entry_list> cells_;     // parts x parts: range t's entries in owner u's buckets, in item order
 };
 
 } // namespace photon

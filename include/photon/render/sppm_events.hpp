@@ -58,25 +58,30 @@ public:
     void push_back(const sppm_splat& s) {
         // The interior bounds at or below the pixel: its part.
         const auto t = std::upper_bound(bounds_.begin() + 1, bounds_.end() - 1, std::size_t(s.pixel)) - (bounds_.begin() + 1);
-        parts_[std::size_t(t)].push_back(s);
+        parts_[std::size_t(t)].splats.push_back(s);
     }
     /// Empties every part (their memory is kept for the next batch).
     void clear() noexcept {
-        for (auto& p : parts_) p.clear();
+        for (auto& p : parts_) p.splats.clear();
     }
     /// How many parts.
     [[nodiscard]] std::size_t parts() const noexcept { return parts_.size(); }
     /// Part t's splats, in photon order.
-    [[nodiscard]] const std::vector<sppm_splat>& part(std::size_t t) const noexcept { return parts_[t]; }
+    [[nodiscard]] const std::vector<sppm_splat>& part(std::size_t t) const noexcept { return parts_[t].splats; }
     /// The splats of every part.
     [[nodiscard]] std::size_t size() const noexcept {
         std::size_t n = 0;
-        for (const auto& p : parts_) n += p.size();
+        for (const auto& p : parts_) n += p.splats.size();
         return n;
     }
 
 private:
-    std::vector<std::vector<sppm_splat>> parts_;
+    // A part a cache line: the threads trace neighbouring batches' logs at once, and a part's end
+    // pointer, written at every splat, must not share a line with another log's.
+    struct alignas(64) part_log {
+        std::vector<sppm_splat> splats;
+    };
+    std::vector<part_log> parts_;
     std::vector<std::size_t> bounds_; // part t: [bounds_[t], bounds_[t + 1])
 };
 
