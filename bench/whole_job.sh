@@ -2,10 +2,13 @@
 # The whole photon-shoot job on 1 thread against 2 (docs/performance.md, "Output in parallel"):
 #   bench/whole_job.sh PHOTON_SHOOT [REPEATS=9] [SCENE=scenes/airball.txt] [-- MORE photon-shoot ARGS]
 # Runs `photon-shoot SCENE --streams keyed` (250k + 250k photons, the three photon files and the
-# three pictures) REPEATS times on 1 thread and on 2, in turns (1, 2, 1, 2, ...) so a change in the
-# load of a shared machine falls on both alike, each into a fresh folder under $TMPDIR. Prints
+# three pictures) REPEATS times on 1 thread and on 2, and as two 1-thread jobs at once (the
+# ceiling: two jobs that share nothing, the most 2 cores give this work on this machine), in turns
+# (1, 2, pair, 1, 2, pair, ...) so a change in the load of a shared machine falls on all alike, each
+# into a fresh folder under $TMPDIR. Prints
 # every run's wall-clock, processor (user + sys) time and output-phase time, then the medians and
-# the speed-up of the medians (and of the fastest runs), with the load average before and after;
+# the speed-up of the medians (and of the fastest runs), the ceiling and the speed-up's share of
+# it, with the load average before and after;
 # then the phase table (photon-shoot --timings, medians): each phase's wall-clock and processor
 # time on 1 thread and on 2, the main thread's share, and the critical path it bounds
 # (max(main thread, the others): what the phase takes on 2 idle cores at best, whatever the load),
@@ -24,6 +27,7 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 TIMEFORMAT='%R %U %S'
 declare -A wall cpu out
+pair=""
 for ((i = 0; i < repeats; ++i)); do
   for t in 1 2; do
     rm -rf "$tmp/out"
@@ -39,6 +43,14 @@ for ((i = 0; i < repeats; ++i)); do
     printf 'run %2d, %d thread%s: %6.3f s wall, %6.3f s cpu, output %5.2f s\n' "$i" "$t" \
       "$([ "$t" = 1 ] && echo ' ' || echo s)" "$r" "$c" "$w"
   done
+  # The ceiling: two 1-thread jobs at once, sharing nothing (what 2 cores give this work here).
+  rm -rf "$tmp/p1" "$tmp/p2"
+  { time { "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p1" "$@" > /dev/null &
+           "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p2" "$@" > /dev/null &
+           wait; } ; } 2> "$tmp/time"
+  read -r r u s < "$tmp/time"
+  pair+="$r "
+  printf 'run %2d, two 1-thread jobs at once: %6.3f s wall, %6.3f s cpu\n' "$i" "$r" "$(awk "BEGIN {print $u + $s}")"
 done
 median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
 fastest() { tr ' ' '\n' | sed '/^$/d' | sort -g | head -1; }
@@ -49,6 +61,8 @@ echo "median of $repeats, 1 thread:  $w1 s wall, $c1 s cpu, output $o1 s"
 echo "median of $repeats, 2 threads: $w2 s wall, $c2 s cpu, output $o2 s"
 f1=$(echo "${wall[1]}" | fastest); f2=$(echo "${wall[2]}" | fastest)
 awk "BEGIN {printf \"speed-up (median wall, 1 thread / 2 threads): %.2fx (target >= 1.8); output phase %.2fx; fastest runs %.3f s / %.3f s = %.2fx\n\", $w1 / $w2, $o1 / $o2, $f1, $f2, $f1 / $f2}"
+p=$(echo "$pair" | median)
+awk "BEGIN {printf \"ceiling (2 x 1 thread / two 1-thread jobs at once, medians): %.3f s x 2 / %.3f s = %.2fx; the speed-up is %.0f%% of it\n\", $w1, $p, 2 * $w1 / $p, 100 * ($w1 / $w2) / (2 * $w1 / $p)}"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
 echo "phases (medians of $repeats): wall and processor time in ms; crit = max(main thread, others) on 2 threads"
