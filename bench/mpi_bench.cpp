@@ -1,12 +1,15 @@
 // mpi-bench: the sharded photon pass's scaling, and this machine's MPI latency and bandwidth.
 //   mpirun -n 2 mpi-bench [--scene FILE] [--caustic N] [--global N] [--repeats K] [--threads T]
-// Runs under exactly 2 ranks, in one run, interleaved (baseline, shared, baseline, shared, ...: a
+// Runs under exactly 2 ranks, in one run, interleaved (baseline, ceiling, shared to all, shared, baseline, ...: a
 // change of load on a shared machine falls on both alike):
 // - baseline: rank 0 alone traces photon-shoot's keyed pass (spec bundle, N caustic + N global)
 //   with no sharing (the one-process code path) while rank 1 waits without spinning;
 // - shared: both ranks trace the same pass, each batch shared (photon::mpi::batch_exchange), the
 //   records gathered to rank 0 only, as photon-shoot-mpi shares it (`keep_records_at_root`);
 // - shared to all: the same, every rank receiving every record, as photon-render-mpi shares it;
+// - the ceiling: both ranks trace the baseline's whole pass at once, sharing nothing (2 x the
+//   baseline over its wall is the most 2 cores give this work here: docs/performance.md, "What two
+//   cores give");
 // and prints the medians of wall time and of processor time (every rank's, MPI's polling
 // included), the ratio, the bytes a rank sent per photon emitted (counted in the exchange), and
 // a ping-pong between ranks 0 and 1: the latency (half the round trip of 8 bytes) and the
@@ -136,7 +139,7 @@ int main(int argc, char** argv) {
     }
     const scene_t scene = photon::make_scene<scene_t>(photon::read_scene_file(scene_file));
     photon::mpi::batch_exchange exchange(MPI_COMM_WORLD, unsigned(threads));
-    std::vector<double> base_wall, base_cpu, shared_wall, shared_cpu, all_wall, all_cpu;
+    std::vector<double> base_wall, base_cpu, pair_wall, shared_wall, shared_cpu, all_wall, all_cpu;
     pass_out base, shared, to_all;
     std::uint64_t bytes_before = 0, rounds = 0;
     std::vector<double> exchange_seconds;
@@ -150,6 +153,14 @@ int main(int argc, char** argv) {
             base_cpu.push_back(cpu_seconds() - c0);
         }
         idle_barrier();
+        // The ceiling: both ranks trace the whole pass alone at once, sharing nothing.
+        {
+            MPI_Barrier(MPI_COMM_WORLD);
+            const auto t0 = clock_type::now();
+            (void)shoot(scene, caustic, global, unsigned(threads), nullptr);
+            MPI_Barrier(MPI_COMM_WORLD);
+            pair_wall.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
+        }
         // Every record to every rank (photon-render-mpi's sharing).
         {
             exchange.keep_records_at_root(false);
@@ -208,6 +219,10 @@ int main(int argc, char** argv) {
     std::printf("speed-up 2 ranks / 1 rank: %.3fx (wall); processor time ratio %.3f (records to all: %.3fx, %.3f)\n",
                 bw / sw, median(shared_cpu) / median(base_cpu), bw / median(all_wall),
                 median(all_cpu) / median(base_cpu));
+    const double ceiling = 2.0 * bw / median(pair_wall);
+    std::printf("ceiling: both ranks alone at once, sharing nothing: wall %.4f s; 2 x 1 rank / that = %.3fx; the "
+                "speed-up is %.0f%% of it\n",
+                median(pair_wall), ceiling, 100.0 * (bw / sw) / ceiling);
     std::printf("bytes sent per photon emitted (records to rank 0): rank 0 %.2f, rank 1 %.2f, all %.2f (%zu-byte "
                 "records, %llu batches a rank)\n",
                 sent[0] / (double(shared.emitted) / 2), sent[1] / (double(shared.emitted) / 2),

@@ -4,7 +4,9 @@
 #   bench/sppm_ranks.sh BUILD_DIR [REPEATS=5] [-- MORE photon-render ARGS]
 # Runs `mpirun -n 1` and `mpirun -n 2` of BUILD_DIR/examples/photon-render-mpi --method sppm on
 # mirror-caustic (160 x 120, 16 iterations of 10^5 photons, r0 0.1, --threads 1) REPEATS times in
-# turns (1, 2, 1, 2, ...) so a change of load on a shared machine falls on both alike. Prints each
+# turns (1, 2, two 1-rank runs at once, 1, 2, ...) so a change of load on a shared machine falls
+# on all alike; the two at once are the ceiling: runs that share nothing, the most 2 cores give this
+# work here (docs/performance.md, "What two cores give"). Prints each
 # run's wall-clock and processor (user + sys, all ranks) seconds and its render stage (rank 0's
 # "render sppm ... in X s": after MPI start-up and the scene), then the medians, the speed-ups,
 # whether every image has the bytes of the 1-rank one, rank 0's bytes sent an iteration, and each
@@ -23,6 +25,7 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 TIMEFORMAT='%R %U %S'
 declare -A wall cpu stage
+pair_wall=""; pair_stage=""
 same=yes
 for ((i = 0; i < repeats; ++i)); do
   for n in 1 2; do
@@ -36,6 +39,16 @@ for ((i = 0; i < repeats; ++i)); do
     printf 'run %2d, %d rank%s: %6.3f s wall, %6.3f s cpu, render stage %6.3f s\n' "$i" "$n" \
       "$([ "$n" = 1 ] && echo ' ' || echo s)" "$r" "$c" "$g"
   done
+  # The ceiling: two 1-rank runs at once, sharing nothing (what 2 cores give this work here); not
+  # bound to a core, since two mpiruns would each bind their rank to core 0.
+  { time { for k in a b; do
+      "${mpirun[@]}" --bind-to none -n 1 "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
+        --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/p$k.pfm" "$@" > "$tmp/log$k" &
+    done; wait; } ; } 2> "$tmp/time"
+  read -r r u s < "$tmp/time"
+  g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/loga" "$tmp/logb" | sort -g | tail -1)
+  pair_wall+="$r "; pair_stage+="$g "
+  printf 'run %2d, two 1-rank runs at once: %6.3f s wall, render stage %6.3f s (the slower)\n' "$i" "$r" "$g"
 done
 median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
 w1=$(echo "${wall[1]}" | median); w2=$(echo "${wall[2]}" | median)
@@ -44,6 +57,8 @@ g1=$(echo "${stage[1]}" | median); g2=$(echo "${stage[2]}" | median)
 echo "median of $repeats, 1 rank:  $w1 s wall, $c1 s cpu, render stage $g1 s"
 echo "median of $repeats, 2 ranks: $w2 s wall, $c2 s cpu, render stage $g2 s"
 awk "BEGIN {printf \"speed-up (median, 1 rank / 2 ranks): render stage %.2fx, whole run %.2fx (target >= 1.8); cpu ratio (2 / 1) %.2f\n\", $g1 / $g2, $w1 / $w2, $c2 / $c1}"
+pw=$(echo "$pair_wall" | median); pg=$(echo "$pair_stage" | median)
+awk "BEGIN {printf \"ceiling (2 x 1 rank / two 1-rank runs at once, medians): render stage %.2fx, whole run %.2fx; the render stage's speed-up is %.0f%% of it\n\", 2 * $g1 / $pg, 2 * $w1 / $pw, 100 * ($g1 / $g2) / (2 * $g1 / $pg)}"
 echo "2-rank images byte-identical to the 1-rank image: $same"
 cat "$tmp/exchange"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
