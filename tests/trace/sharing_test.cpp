@@ -15,6 +15,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -230,4 +231,39 @@ TEST_CASE("a process that throws makes every process throw its message", "[emiss
             }
         }
     }
+}
+
+// speed_split (trace/batch_sharing.hpp): the ranges follow the processes' speeds, tile the items in
+// rank order whatever the numbers, and fall back to the even split when no speed is known.
+TEST_CASE("speed_split: ranges in proportion to speed, always tiling the items", "[emission][sharing][split]") {
+    using photon::speed_split;
+    using v = std::vector<std::size_t>;
+    using d = std::vector<double>;
+    // No speed known: share_begin's even split.
+    CHECK(speed_split(10, 3, v{}, d{}) == v{0, 3, 6, 10});
+    CHECK(speed_split(10, 2, v{0, 0}, d{1, 1}) == v{0, 5, 10});
+    CHECK(speed_split(10, 2, v{5, 5}, d{0, std::nan("")}) == v{0, 5, 10});
+    CHECK(speed_split(10, 2, v{5}, d{1}) == v{0, 5, 10}); // numbers for another process count
+    // Proportional: 100 and 300 items a second share 40 items 10 and 30.
+    CHECK(speed_split(40, 2, v{100, 300}, d{1, 1}) == v{0, 10, 40});
+    CHECK(speed_split(40, 2, v{100, 100}, d{1, 3}) == v{0, 30, 40});
+    // A process of unknown speed gets the mean of the others'.
+    CHECK(speed_split(30, 3, v{10, 0, 10}, d{1, 1, 1}) == v{0, 10, 20, 30});
+    // Clamped within [mean / 4, 4 mean]: speeds 1 and 1000 (mean 500.5) count as 125.125 and 1000.
+    CHECK(speed_split(1125, 2, v{1, 1000}, d{1, 1}) == v{0, 125, 1125});
+    // Whatever the numbers: from 0 to items, never decreasing.
+    for (std::size_t items : {0u, 1u, 7u, 1000u})
+        for (unsigned ranks : {1u, 2u, 3u, 5u}) {
+            v done(ranks);
+            d secs(ranks);
+            for (unsigned r = 0; r < ranks; ++r) {
+                done[r] = (r * 37) % 5;
+                secs[r] = r % 2 ? 1e-9 : 1e9;
+            }
+            const v b = speed_split(items, ranks, done, secs);
+            REQUIRE(b.size() == ranks + 1);
+            CHECK(b.front() == 0);
+            CHECK(b.back() == items);
+            for (unsigned r = 0; r < ranks; ++r) CHECK(b[r] <= b[r + 1]);
+        }
 }

@@ -24,6 +24,8 @@
 ///   processes 1.. to process 0 alone: every process still reaches the same stop with the same
 ///   `pass_stats`, process 0 has every record, and the others' passes hand over no records (they
 ///   neither receive, copy nor keep the records they would not use).
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <stdexcept>
@@ -80,6 +82,47 @@ private:
 [[nodiscard]] constexpr std::size_t share_begin(std::size_t chunks, unsigned rank, unsigned ranks) noexcept {
     // chunks * rank / ranks without overflow for any chunk count a batch can have (< 2^40).
     return static_cast<std::size_t>((static_cast<unsigned long long>(chunks) * rank) / ranks);
+}
+
+/// `items` cut into `ranks` contiguous ranges in rank order, in proportion to each process's speed
+/// last time (process r did done[r] items in seconds[r]): process r takes [bounds[r], bounds[r + 1]).
+/// The even split of `share_begin` when no speed is known (done or seconds not of size `ranks`, or
+/// no process with done > 0 and seconds > 0); a process of unknown speed gets the mean of the
+/// others', and every speed is kept within [mean / 4, 4 mean], so one odd measurement cannot starve
+/// a process. A pure function of its arguments: processes that received the same numbers compute
+/// the same ranges.
+[[nodiscard]] inline std::vector<std::size_t> speed_split(std::size_t items, unsigned ranks, std::span<const std::size_t> done,
+                                                          std::span<const double> seconds) {
+    ranks = std::max(1u, ranks);
+    std::vector<std::size_t> bounds(std::size_t(ranks) + 1, items);
+    std::vector<double> speed(ranks, 0.0);
+    double sum = 0;
+    unsigned known = 0;
+    for (unsigned r = 0; r < ranks && done.size() == ranks && seconds.size() == ranks; ++r)
+        if (done[r] > 0 && seconds[r] > 0 && std::isfinite(seconds[r])) {
+            speed[r] = double(done[r]) / seconds[r];
+            sum += speed[r];
+            ++known;
+        }
+    if (known == 0) {
+        for (unsigned r = 0; r < ranks; ++r) bounds[r] = share_begin(items, r, ranks);
+        return bounds;
+    }
+    const double mean = sum / known;
+    sum = 0;
+    for (unsigned r = 0; r < ranks; ++r) {
+        if (speed[r] <= 0) speed[r] = mean;
+        speed[r] = std::clamp(speed[r], mean / 4, mean * 4);
+        sum += speed[r];
+    }
+    double before = 0;
+    for (unsigned r = 0; r < ranks; ++r) {
+        bounds[r] = std::min(items, static_cast<std::size_t>(std::llround(double(items) * before / sum)));
+        if (r > 0) bounds[r] = std::max(bounds[r], bounds[r - 1]);
+        before += speed[r];
+    }
+    bounds[0] = 0;
+    return bounds;
 }
 
 } // namespace photon

@@ -53,35 +53,7 @@ struct share_buffers {
 /// fewer chunks and nobody waits long in the collective. Every process computes it from the same
 /// received numbers, so all agree; the split changes nothing but speed (index order is kept).
 inline void split_batch(std::size_t chunks, unsigned ranks, share_buffers& b) {
-    b.bounds.assign(std::size_t(ranks) + 1, chunks);
-    std::vector<double> speed(ranks, 0.0);
-    double sum = 0;
-    unsigned known = 0;
-    for (unsigned r = 0; r < ranks && b.busy.size() == ranks; ++r)
-        if (b.traced[r] > 0 && b.busy[r] > 0 && std::isfinite(b.busy[r])) {
-            speed[r] = double(b.traced[r]) / b.busy[r];
-            sum += speed[r];
-            ++known;
-        }
-    if (known == 0) {
-        for (unsigned r = 0; r < ranks; ++r) b.bounds[r] = share_begin(chunks, r, ranks);
-        return;
-    }
-    // A process that traced nothing last time is given the mean speed of the others.
-    const double mean = sum / known;
-    sum = 0;
-    for (unsigned r = 0; r < ranks; ++r) {
-        if (speed[r] <= 0) speed[r] = mean;
-        speed[r] = std::clamp(speed[r], mean / 4, mean * 4); // one odd batch must not starve a process
-        sum += speed[r];
-    }
-    double before = 0;
-    for (unsigned r = 0; r < ranks; ++r) {
-        b.bounds[r] = std::min(chunks, static_cast<std::size_t>(std::llround(double(chunks) * before / sum)));
-        if (r > 0) b.bounds[r] = std::max(b.bounds[r], b.bounds[r - 1]);
-        before += speed[r];
-    }
-    b.bounds[0] = 0;
+    b.bounds = speed_split(chunks, ranks, b.traced, b.busy);
 }
 
 /// A shared batch: traces this process's chunks [share_begin(rank), share_begin(rank + 1)) on
