@@ -76,6 +76,10 @@ photon_mpi_fails(start 3 start 1 "injected failure at the start")
 photon_mpi_fails(pass 3 pass 1 "injected failure inside a photon path")
 photon_mpi_fails(pass.last 2 pass 1 "injected failure inside a photon path")
 photon_mpi_fails(after_pass 3 after-pass 2 "injected failure after the pass")
+# The same with the records gathered to rank 0 alone (photon-shoot-mpi's sharing).
+photon_mpi_fails(none.root 3 none-root 0 "")
+photon_mpi_fails(pass.root 3 pass-root 1 "injected failure inside a photon path")
+photon_mpi_fails(pass.root.rank0 2 pass-root 0 "injected failure inside a photon path")
 photon_mpi_fails(write 3 write 0 "injected failure in the write")
 if(PHOTON_SANITIZE) # the suppressions hide Open MPI's leaks, not ours
   photon_mpi_fails(leak_reported 2 leak 1 "")

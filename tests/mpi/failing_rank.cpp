@@ -5,8 +5,10 @@
 // PHASE: none (nobody fails), start (before any collective), pass (inside a photon's path, so
 // during a shared batch), after-pass (between the passes and the write), write (in rank 0's write:
 // RANK must be 0), leak (nobody fails, but RANK leaks a buffer: under ASan, LeakSanitizer must
-// still report our leaks with Open MPI's suppressed). OUT: the file rank 0 writes when every rank
-// succeeded.
+// still report our leaks with Open MPI's suppressed). PHASE-root: the same, with the records kept
+// at rank 0 alone (`keep_records_at_root`, as photon-shoot-mpi shares its passes: the outcomes to
+// every rank, the records gathered to rank 0 in a second collective). OUT: the file rank 0 writes
+// when every rank succeeded.
 // Every rank must exit non-zero with the failed rank's message, never hang, and OUT must not exist.
 #include <photon/io/output_files.hpp>
 #include <photon/scene/build.hpp>
@@ -47,7 +49,9 @@ int main(int argc, char** argv) {
     const photon::mpi::environment mpi(argc, argv);
     photon::examples::mpi_cluster processes(mpi, "failing_rank");
     if (argc != 4) return processes.fail(2, "usage: failing_rank PHASE RANK OUT");
-    const std::string phase = argv[1];
+    std::string phase = argv[1];
+    const bool at_root = phase.ends_with("-root");
+    if (at_root) phase.erase(phase.size() - 5);
     const unsigned bad = static_cast<unsigned>(std::stoul(argv[2]));
     const std::string out = argv[3];
     const bool me = processes.rank() == bad;
@@ -60,6 +64,7 @@ int main(int argc, char** argv) {
         const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/airball.txt"));
         photon::photon_tracer<scene_t> tracer(
             scene, {.threads = 2, .streams = photon::stream_mode::keyed, .sharing = processes.sharing(2)});
+        if (at_root) tracer.options().sharing->keep_records_at_root(true);
         std::vector<photon::photon_t> photons;
         const fails_at<decltype(tracer.global_policy())> policy{tracer.global_policy(), phase == "pass" && me};
         const auto stats = tracer.template trace_pass<photon::photon_t>(
