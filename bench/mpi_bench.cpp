@@ -153,8 +153,9 @@ int main(int argc, char** argv) {
             base_cpu.push_back(cpu_seconds() - c0);
         }
         idle_barrier();
-        // The ceiling: both ranks trace the whole pass alone at once, sharing nothing.
-        {
+        // The ceiling: both ranks trace the whole pass alone at once, sharing nothing (one thread
+        // a rank: with more, the two passes would contend for the threads' cores).
+        if (threads == 1) {
             MPI_Barrier(MPI_COMM_WORLD);
             const auto t0 = clock_type::now();
             (void)shoot(scene, caustic, global, unsigned(threads), nullptr);
@@ -219,10 +220,16 @@ int main(int argc, char** argv) {
     std::printf("speed-up 2 ranks / 1 rank: %.3fx (wall); processor time ratio %.3f (records to all: %.3fx, %.3f)\n",
                 bw / sw, median(shared_cpu) / median(base_cpu), bw / median(all_wall),
                 median(all_cpu) / median(base_cpu));
-    const double ceiling = 2.0 * bw / median(pair_wall);
-    std::printf("ceiling: both ranks alone at once, sharing nothing: wall %.4f s; 2 x 1 rank / that = %.3fx; the "
-                "speed-up is %.0f%% of it\n",
-                median(pair_wall), ceiling, 100.0 * (bw / sw) / ceiling);
+    if (threads == 1) {
+        const double ceiling = 2.0 * bw / median(pair_wall);
+        std::printf("ceiling: both ranks alone at once, sharing nothing: wall %.4f s; 2 x 1 rank / that = %.3fx; the "
+                    "speed-up is %.0f%% of it\n",
+                    median(pair_wall), ceiling, 100.0 * (bw / sw) / ceiling);
+    } else {
+        std::printf("ceiling: measured with --threads 1 only (with %llu threads a rank, two passes at once would share "
+                    "their cores)\n",
+                    threads);
+    }
     std::printf("bytes sent per photon emitted (records to rank 0): rank 0 %.2f, rank 1 %.2f, all %.2f (%zu-byte "
                 "records, %llu batches a rank)\n",
                 sent[0] / (double(shared.emitted) / 2), sent[1] / (double(shared.emitted) / 2),

@@ -41,11 +41,13 @@ for ((i = 0; i < repeats; ++i)); do
   done
   # The ceiling: two 1-rank runs at once, sharing nothing (what 2 cores give this work here); not
   # bound to a core, since two mpiruns would each bind their rank to core 0.
-  { time { for k in a b; do
+  { time { pids=()
+    for k in a b; do
       "${mpirun[@]}" --bind-to none -n 1 "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
-        --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/p$k.pfm" "$@" > "$tmp/log$k" &
-    done; wait; } ; } 2> "$tmp/time"
-  read -r r u s < "$tmp/time"
+        --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/p$k.pfm" "$@" > "$tmp/log$k" 2>&1 &
+      pids+=($!)
+    done; wait "${pids[0]}"; wait "${pids[1]}"; } ; } 2> "$tmp/time" # a failed copy fails the script (set -e)
+  read -r r u s < <(tail -n 1 "$tmp/time")
   g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/loga" "$tmp/logb" | sort -g | tail -1)
   pair_wall+="$r "; pair_stage+="$g "
   printf 'run %2d, two 1-rank runs at once: %6.3f s wall, render stage %6.3f s (the slower)\n' "$i" "$r" "$g"

@@ -37,12 +37,14 @@ alone_w=(); alone_c=(); pair_w=(); pair_c=()
 for ((i = 0; i < repeats; ++i)); do
   one "$tmp/a" "$@"; read -r w c < "$tmp/a/.result"
   alone_w+=("$w"); alone_c+=("$c")
-  start=$(date +%s.%N)
   one "$tmp/p1" "$@" & p1=$!
   one "$tmp/p2" "$@" & p2=$!
-  wait "$p1"; wait "$p2"
-  end=$(date +%s.%N)
-  pw=$(awk -v s="$start" -v e="$end" 'BEGIN { printf "%.4f", e - s }')
+  failed=0
+  wait "$p1" || failed=1
+  wait "$p2" || failed=1 # both waited for, so a failed copy leaves no other running
+  [ "$failed" = 0 ] || exit 1
+  # The pair's wall-clock: the slower copy's own (timed as the alone run is, without the set-up)
+  pw=$(cat "$tmp/p1/.result" "$tmp/p2/.result" | awk '$1 > w { w = $1 } END { printf "%.4f", w }')
   pc=$(cat "$tmp/p1/.result" "$tmp/p2/.result" | awk '{ c += $2 } END { printf "%.4f", c }')
   pair_w+=("$pw"); pair_c+=("$pc")
   printf 'run %2d: alone %7.3f s wall %7.3f s cpu | two at once %7.3f s wall %7.3f s cpu (both)\n' "$i" "$w" "$c" "$pw" "$pc"

@@ -45,10 +45,10 @@ for ((i = 0; i < repeats; ++i)); do
   done
   # The ceiling: two 1-thread jobs at once, sharing nothing (what 2 cores give this work here).
   rm -rf "$tmp/p1" "$tmp/p2"
-  { time { "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p1" "$@" > /dev/null &
-           "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p2" "$@" > /dev/null &
-           wait; } ; } 2> "$tmp/time"
-  read -r r u s < "$tmp/time"
+  { time { "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p1" "$@" > /dev/null 2>&1 & pa=$!
+           "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p2" "$@" > /dev/null 2>&1 & pb=$!
+           wait "$pa"; wait "$pb"; } ; } 2> "$tmp/time" # a failed copy fails the script (set -e)
+  read -r r u s < <(tail -n 1 "$tmp/time")
   pair+="$r "
   printf 'run %2d, two 1-thread jobs at once: %6.3f s wall, %6.3f s cpu\n' "$i" "$r" "$(awk "BEGIN {print $u + $s}")"
 done

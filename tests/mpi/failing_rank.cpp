@@ -72,6 +72,12 @@ int main(int argc, char** argv) {
             [&](std::size_t, std::vector<photon::photon_t>& r, std::uint64_t) {
                 photons.insert(photons.end(), r.begin(), r.end());
             });
+        // The records where the sharing puts them: at rank 0 alone in the -root mode, on every rank
+        // otherwise (so a -root run that left the mode off fails here, not silently).
+        const std::size_t expected = !at_root || processes.root() ? std::size_t(stats.stored) : 0;
+        if (photons.size() != expected)
+            throw std::runtime_error("rank " + std::to_string(processes.rank()) + " holds " +
+                                     std::to_string(photons.size()) + " records, expected " + std::to_string(expected));
         if (phase == "after-pass" && me) throw std::runtime_error("injected failure after the pass");
         processes.root_writes([&] {
             if (phase == "write" && me) throw std::runtime_error("injected failure in the write");

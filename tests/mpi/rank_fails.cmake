@@ -8,7 +8,7 @@ set(out ${WORK}/written.txt)
 execute_process(COMMAND ${mpirun_command} -n ${RANKS} ${PROGRAM} ${PHASE} ${BAD} ${out}
                 RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE errors)
 set(all "${output}\n${errors}")
-if(PHASE STREQUAL "leak") # the companion: LeakSanitizer still sees a leak of ours
+if(PHASE MATCHES "^leak") # the companion: LeakSanitizer still sees a leak of ours
   if(NOT all MATCHES "LeakSanitizer: detected memory leaks" OR NOT all MATCHES "in main[^\n]*failing_rank")
     message(FATAL_ERROR "rank ${BAD} leaked, yet LeakSanitizer did not report it in failing_rank's main\n${all}")
   endif()

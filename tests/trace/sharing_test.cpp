@@ -247,10 +247,17 @@ TEST_CASE("speed_split: ranges in proportion to speed, always tiling the items",
     // Proportional: 100 and 300 items a second share 40 items 10 and 30.
     CHECK(speed_split(40, 2, v{100, 300}, d{1, 1}) == v{0, 10, 40});
     CHECK(speed_split(40, 2, v{100, 100}, d{1, 3}) == v{0, 30, 40});
+    // Rounded to nearest, not truncated: speeds 2 and 1 share 10 items 6.67 and 3.33.
+    CHECK(speed_split(10, 2, v{2, 1}, d{1, 1}) == v{0, 7, 10});
     // A process of unknown speed gets the mean of the others'.
     CHECK(speed_split(30, 3, v{10, 0, 10}, d{1, 1, 1}) == v{0, 10, 20, 30});
     // Clamped within [mean / 4, 4 mean]: speeds 1 and 1000 (mean 500.5) count as 125.125 and 1000.
     CHECK(speed_split(1125, 2, v{1, 1000}, d{1, 1}) == v{0, 125, 1125});
+    // And from above: speeds 1, 1, 1, 1, 100 (mean 20.8) count as 5.2 four times and 83.2 (unclamped,
+    // the bounds would be 0, 4, 9, 13, 18, 104).
+    CHECK(speed_split(104, 5, v{1, 1, 1, 1, 100}, d{1, 1, 1, 1, 1}) == v{0, 5, 10, 16, 21, 104});
+    // A subnormal time (an infinite speed) counts as unknown, not as a NaN in the bounds.
+    CHECK(speed_split(10, 2, v{5, 5}, d{1, 1e-320}) == v{0, 5, 10});
     // Whatever the numbers: from 0 to items, never decreasing.
     for (std::size_t items : {0u, 1u, 7u, 1000u})
         for (unsigned ranks : {1u, 2u, 3u, 5u}) {

@@ -34,7 +34,7 @@
 /// by pixel ranges (each batch's log is split into 4 pixel ranges a thread as it is traced,
 /// `sppm_split_log`, and the thread that takes range t adds, in batch order and log order, only
 /// its pixels' splats: the
-/// same sums in the same order, so the same bits), the update by pixels, the grid by item ranges.
+/// same sums in the same order, so the same bits), the update by pixels, the grid by item ranges (its scatter by bucket owner).
 ///
 /// Sharded (several processes, rendering-notes "Past one machine"; sppm_wire.hpp): instead of
 /// `iterate()`, every process calls `trace_camera(share)` (its contiguous rows: the pixels it

@@ -87,7 +87,7 @@ private:
 /// `items` cut into `ranks` contiguous ranges in rank order, in proportion to each process's speed
 /// last time (process r did done[r] items in seconds[r]): process r takes [bounds[r], bounds[r + 1]).
 /// The even split of `share_begin` when no speed is known (done or seconds not of size `ranks`, or
-/// no process with done > 0 and seconds > 0); a process of unknown speed gets the mean of the
+/// no process with done > 0 and seconds > 0 giving a finite speed); a process of unknown speed gets the mean of the
 /// others', and every speed is kept within [mean / 4, 4 mean], so one odd measurement cannot starve
 /// a process. A pure function of its arguments: processes that received the same numbers compute
 /// the same ranges.
@@ -99,7 +99,7 @@ private:
     double sum = 0;
     unsigned known = 0;
     for (unsigned r = 0; r < ranks && done.size() == ranks && seconds.size() == ranks; ++r)
-        if (done[r] > 0 && seconds[r] > 0 && std::isfinite(seconds[r])) {
+        if (done[r] > 0 && seconds[r] > 0 && std::isfinite(double(done[r]) / seconds[r])) { // not a subnormal's infinity
             speed[r] = double(done[r]) / seconds[r];
             sum += speed[r];
             ++known;
