@@ -15,6 +15,7 @@
 set -euo pipefail
 build=${1:?usage: sppm_ranks.sh BUILD_DIR [REPEATS] [-- ARGS]}
 repeats=${2:-5}
+case $repeats in ''|*[!0-9]*|0) echo "sppm_ranks.sh: REPEATS must be a whole number >= 1, got '$repeats'" >&2; exit 2;; esac
 shift $(( $# < 2 ? $# : 2 ))
 [ "${1:-}" = "--" ] && shift
 bin=$build/examples/photon-render-mpi
@@ -31,7 +32,7 @@ for ((i = 0; i < repeats; ++i)); do
   for n in 1 2; do
     { time "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
         --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/n$n.pfm" "$@" > "$tmp/log" ; } 2> "$tmp/time"
-    read -r r u s < "$tmp/time"
+    read -r r u s < <(tail -n 1 "$tmp/time") # time's line comes last, after any warning of mpirun's
     g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/log")
     c=$(awk "BEGIN {print $u + $s}")
     wall[$n]+="$r "; cpu[$n]+="$c "; stage[$n]+="$g "
@@ -46,7 +47,8 @@ for ((i = 0; i < repeats; ++i)); do
       "${mpirun[@]}" --bind-to none -n 1 "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
         --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/p$k.pfm" "$@" > "$tmp/log$k" 2>&1 &
       pids+=($!)
-    done; wait "${pids[0]}"; wait "${pids[1]}"; } ; } 2> "$tmp/time" # a failed copy fails the script (set -e)
+    done; failed=0; wait "${pids[0]}" || failed=1; wait "${pids[1]}" || failed=1; } ; } 2> "$tmp/time"
+  [ "$failed" = 0 ] || { echo "sppm_ranks.sh: a 1-rank run of the pair failed:" >&2; tail -5 "$tmp/loga" "$tmp/logb" >&2; exit 1; }
   read -r r u s < <(tail -n 1 "$tmp/time")
   g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/loga" "$tmp/logb" | sort -g | tail -1)
   pair_wall+="$r "; pair_stage+="$g "

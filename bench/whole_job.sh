@@ -32,7 +32,7 @@ for ((i = 0; i < repeats; ++i)); do
   for t in 1 2; do
     rm -rf "$tmp/out"
     { time "$bin" "$scene" --streams keyed --threads "$t" --no-progress --timings --out "$tmp/out" "$@" > "$tmp/log" ; } 2> "$tmp/time"
-    read -r r u s < "$tmp/time"
+    read -r r u s < <(tail -n 1 "$tmp/time") # time's line comes last, after anything the run wrote to stderr
     # phase NAME: W s wall C s cpu M s main  ->  "t|NAME|W|C|M"; and what ran outside main()
     sed -n 's/^phase \(.*\): *\([0-9.]*\) s wall *\([0-9.]*\) s cpu *\([0-9.]*\) s main$/\1|\2|\3|\4/p' "$tmp/log" |
       awk -F'|' -v t="$t" -v r="$r" -v c="$u $s" '{ print t "|" NR "|" $0; w += $2; p += $3; m += $4 }
@@ -47,7 +47,8 @@ for ((i = 0; i < repeats; ++i)); do
   rm -rf "$tmp/p1" "$tmp/p2"
   { time { "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p1" "$@" > /dev/null 2>&1 & pa=$!
            "$bin" "$scene" --streams keyed --threads 1 --no-progress --out "$tmp/p2" "$@" > /dev/null 2>&1 & pb=$!
-           wait "$pa"; wait "$pb"; } ; } 2> "$tmp/time" # a failed copy fails the script (set -e)
+           failed=0; wait "$pa" || failed=1; wait "$pb" || failed=1; } ; } 2> "$tmp/time"
+  [ "$failed" = 0 ] || { echo "whole_job.sh: a 1-thread job of the pair failed" >&2; exit 1; }
   read -r r u s < <(tail -n 1 "$tmp/time")
   pair+="$r "
   printf 'run %2d, two 1-thread jobs at once: %6.3f s wall, %6.3f s cpu\n' "$i" "$r" "$(awk "BEGIN {print $u + $s}")"

@@ -294,11 +294,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                     break;
                 }
                 if (shared_run) {
-                    const photon::sppm_sent now = photon::iterate_sharded(renderer, exchange);
-                    sent.camera += now.camera;
-                    sent.photons += now.photons;
-                    sent.camera_wait += now.camera_wait;
-                    sent.photon_wait += now.photon_wait;
+                    sent += photon::iterate_sharded(renderer, exchange);
                 } else {
                     renderer.iterate();
                 }

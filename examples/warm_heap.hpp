@@ -37,6 +37,7 @@ inline void warm_heap(std::size_t bytes, unsigned threads) {
     mallopt(M_TRIM_THRESHOLD, 1 << 30);  // keep what is freed (up to 1 GiB) for the next buffer
     // Blocks below the mapping threshold, so they come from the heap and go back to it.
     constexpr std::size_t block = std::size_t(4) << 20; // small enough for the threads to share evenly
+    const std::uintptr_t page = page_size > 0 ? std::uintptr_t(page_size) : 4096;
     std::vector<void*> blocks;
     for (std::size_t got = 0; got < bytes; got += block) {
         void* const b = std::malloc(block);
@@ -47,10 +48,10 @@ inline void warm_heap(std::size_t bytes, unsigned threads) {
         for (std::size_t k = begin; k < end; ++k) {
             // The whole pages inside the block, faulted in by one call (Linux 5.14's
             // MADV_POPULATE_WRITE); where it is refused, one write a page does the same.
-            const auto from = (reinterpret_cast<std::uintptr_t>(blocks[k]) + 4095) / 4096 * 4096;
-            const auto to = (reinterpret_cast<std::uintptr_t>(blocks[k]) + block) / 4096 * 4096;
+            const auto from = (reinterpret_cast<std::uintptr_t>(blocks[k]) + page - 1) / page * page;
+            const auto to = (reinterpret_cast<std::uintptr_t>(blocks[k]) + block) / page * page;
             if (madvise(reinterpret_cast<void*>(from), to - from, 23 /* MADV_POPULATE_WRITE */) != 0)
-                for (auto at = from; at < to; at += 4096) *reinterpret_cast<volatile unsigned char*>(at) = 0;
+                for (auto at = from; at < to; at += page) *reinterpret_cast<volatile unsigned char*>(at) = 0;
         }
     });
     for (auto it = blocks.rbegin(); it != blocks.rend(); ++it) std::free(*it);

@@ -166,6 +166,7 @@ TEST_CASE("the wide BVH's AVX2 and SSE2 paths visit the same leaves in the same 
     const auto& tree = m.wide_tree();
     INFO("this CPU takes the " << (tree.uses_avx2() ? "AVX2" : "SSE2 (both calls alike)")
                                << " path; seed 11");
+    if (!tree.uses_avx2()) WARN("no AVX2 here: both calls take the SSE2 path, so only the leaf check below can fail");
     aabb<double> box = m.bounds();
     const dvec3 grow = 0.5 * box.extent();
     box.lo -= grow;

@@ -253,8 +253,8 @@ TEST_CASE("speed_split: ranges in proportion to speed, always tiling the items",
     CHECK(speed_split(30, 3, v{10, 0, 10}, d{1, 1, 1}) == v{0, 10, 20, 30});
     // Clamped within [mean / 4, 4 mean]: speeds 1 and 1000 (mean 500.5) count as 125.125 and 1000.
     CHECK(speed_split(1125, 2, v{1, 1000}, d{1, 1}) == v{0, 125, 1125});
-    // And from above: speeds 1, 1, 1, 1, 100 (mean 20.8) count as 5.2 four times and 83.2 (unclamped,
-    // the bounds would be 0, 4, 9, 13, 18, 104).
+    // And from above: speeds 1, 1, 1, 1, 100 (mean 20.8) count as 5.2 four times and 83.2 (without
+    // the upper clamp, the bounds would be 0, 4, 9, 13, 18, 104).
     CHECK(speed_split(104, 5, v{1, 1, 1, 1, 100}, d{1, 1, 1, 1, 1}) == v{0, 5, 10, 16, 21, 104});
     // A subnormal time (an infinite speed) counts as unknown, not as a NaN in the bounds.
     CHECK(speed_split(10, 2, v{5, 5}, d{1, 1e-320}) == v{0, 5, 10});

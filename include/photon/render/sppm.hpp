@@ -156,10 +156,7 @@ public:
     void iterate() {
         const std::uint64_t key = std::uint64_t(done_) + 1; // iteration 0 of the keys is the one-shot passes'
         timed(profile_.camera, [&] {
-            camera_rows(0, std::size_t(view_.height), key, [&](std::size_t p, const visible_point& vp, const dvec3& ld) {
-                points_[p] = vp;
-                if (vp.mat) ld_[p] += ld;
-            });
+            camera_rows(0, std::size_t(view_.height), key);
         });
         timed(profile_.grid, [&] { build_grid(); });
         photon_pass(key);
@@ -176,10 +173,7 @@ public:
         const auto [row0, row1] = share_range(std::size_t(view_.height), share);
         const std::size_t w = std::size_t(view_.width), first = row0 * w, count = (row1 - row0) * w;
         timed(profile_.camera, [&] {
-            camera_rows(row0, row1, std::uint64_t(done_) + 1, [&](std::size_t p, const visible_point& vp, const dvec3& l) {
-                points_[p] = vp;
-                if (vp.mat) ld_[p] += l;
-            });
+            camera_rows(row0, row1, std::uint64_t(done_) + 1);
         });
         share_ = share;
         camera_traced_ = true;
@@ -379,9 +373,9 @@ private:
         shared_.progress(std::min(1.0, (double(done_) + within) / double(std::max(1, options_.iterations))));
     }
 
-    /// The camera pass over rows [row0, row1): sink(p, visible point, its Ld increment) per pixel.
-    template <class Sink>
-    void camera_rows(std::size_t row0, std::size_t row1, std::uint64_t key, Sink&& sink) const {
+    /// The camera pass over rows [row0, row1): each pixel's visible point, and its direct light
+    /// added to Ld.
+    void camera_rows(std::size_t row0, std::size_t row1, std::uint64_t key) {
         parallel_for(row1 - row0, shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
             for (std::size_t row = row0 + begin; row < row0 + end; ++row)
                 for (int column = 0; column < view_.width; ++column) {
@@ -391,7 +385,8 @@ private:
                     const double v = rng.uniform();
                     const int j = view_.height - 1 - int(row);
                     const visible_point vp = visible(view_.pixel_ray(column, j, u, v), rng);
-                    sink(p, vp, vp.mat ? vp.beta * direct(vp) : dvec3(0.0));
+                    points_[p] = vp;
+                    if (vp.mat) ld_[p] += vp.beta * direct(vp);
                 }
         });
     }

@@ -51,7 +51,6 @@ public:
     /// Collective: every process's bytes, in rank order.
     [[nodiscard]] std::vector<std::vector<std::byte>> all_gather(std::span<const std::byte> mine) {
         gather_(mine, all_, sizes_);
-        sent_ += mine.size();
         std::vector<std::vector<std::byte>> parts(sizes_.size());
         std::size_t at = 0;
         for (std::size_t r = 0; r < sizes_.size(); ++r) {
@@ -62,15 +61,11 @@ public:
         return parts;
     }
 
-    /// Bytes this process has passed to `all_gather` so far.
-    [[nodiscard]] std::uint64_t bytes_sent() const noexcept { return sent_; }
-
 private:
     sppm_share share_;
     Gather gather_;
     std::vector<std::byte> all_;
     std::vector<std::size_t> sizes_;
-    std::uint64_t sent_ = 0;
 };
 
 /// The bytes one process sent in one sharded iteration.
@@ -79,6 +74,15 @@ struct sppm_sent {
     std::size_t photons = 0; ///< its batches' splats, by owner
     double camera_wait = 0.0;  ///< seconds in the camera round (waiting for the slowest process included)
     double photon_wait = 0.0;  ///< seconds in the photon round
+
+    /// Adds another iteration's figures (a run's totals).
+    sppm_sent& operator+=(const sppm_sent& o) noexcept {
+        camera += o.camera;
+        photons += o.photons;
+        camera_wait += o.camera_wait;
+        photon_wait += o.photon_wait;
+        return *this;
+    }
 };
 
 /// One SPPM iteration of `r` shared through `e` (see the file comment); collective.
