@@ -8,6 +8,7 @@
 #include <photon/core/parse_error.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/core/progress.hpp>
+#include <photon/core/thread_pool.hpp>
 #include <photon/io/deposit_file.hpp>
 #include <photon/io/output_files.hpp>
 #include <photon/io/output_folder.hpp>

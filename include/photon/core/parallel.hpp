@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// `parallel_for`: runs `body(begin, end)` over [0, n) in chunks on `threads` threads (the caller's
-/// thread is one of them), with std::thread only. Chunks are handed out from an atomic counter, so
+/// thread is one of them), on the kept threads of `thread_pool::shared()` (or, when a parallel_for
+/// already holds the pool, on threads made for the call). Chunks are handed out from an atomic counter, so
 /// uneven work (photons with long paths) balances itself; which thread runs which chunk is left to
 /// chance, so `body` must write only to its own indices. The first exception thrown by a chunk is
 /// rethrown on the caller's thread after every thread has stopped.
@@ -12,6 +13,8 @@
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include <photon/core/thread_pool.hpp>
 
 namespace photon {
 
@@ -50,10 +53,10 @@ void parallel_for(std::size_t n, unsigned threads, std::size_t chunk, Body&& bod
             }
         }
     };
-    {
-        std::vector<std::jthread> pool;
-        pool.reserve(workers - 1);
-        for (unsigned t = 1; t < workers; ++t) pool.emplace_back(work);
+    if (!thread_pool::shared().try_run(workers - 1, work)) {
+        std::vector<std::jthread> own;
+        own.reserve(workers - 1);
+        for (unsigned t = 1; t < workers; ++t) own.emplace_back(work);
         work();
     } // the jthreads join here
     if (failure) std::rethrow_exception(failure);
