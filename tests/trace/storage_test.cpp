@@ -9,6 +9,9 @@
 #include <bit>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
 
 using photon::dvec3;
 using photon::photon_t;
@@ -117,4 +120,55 @@ TEST_CASE("pointer_storage's iterators work with the standard algorithms", "[sto
     CHECK(copied[3].position().x == 3.0);
     CHECK(std::distance(s.begin(), s.end()) == 5);
     CHECK(std::find_if(s.begin(), s.end(), [](const photon_t& p) { return p.position().x == 4.0; })->position().x == 4.0);
+}
+
+TEMPLATE_TEST_CASE("append(from, threads, finish) equals push_back(finish(p)) photon by photon", "[storage]",
+                   photon::pointer_storage, photon::contiguous_storage) {
+    photon::pcg32 rng(7);
+    std::vector<photon_t> a, b;
+    for (int i = 0; i < 30000; ++i) a.emplace_back(dvec3(random_double(rng), i, 0), dvec3(0, 1, 0), dvec3(i));
+    for (int i = 0; i < 777; ++i) b.emplace_back(dvec3(-i, 0, 0), dvec3(1, 0, 0));
+    const auto halve = [](const photon_t& p) {
+        photon_t q = p;
+        q.set_power(p.power() * 0.5);
+        return q;
+    };
+    for (unsigned threads : {1u, 2u, 3u}) {
+        INFO("threads " << threads);
+        TestType by_one, at_once;
+        by_one.push_back(b[0]);
+        at_once.push_back(b[0]);
+        for (const photon_t& p : a) by_one.push_back(halve(p));
+        for (const photon_t& p : b) by_one.push_back(p);
+        at_once.append(a, threads, halve);
+        const photon_t* first = &at_once[1];
+        at_once.append(b, threads, [](const photon_t& p) { return p; });
+        at_once.append({}, threads, halve); // nothing
+        REQUIRE(at_once.size() == by_one.size());
+        bool same = true;
+        for (std::size_t i = 0; i < by_one.size(); ++i) same = same && same_bits(at_once[i], by_one[i]);
+        CHECK(same);
+        if constexpr (std::is_same_v<TestType, photon::pointer_storage>) {
+            CHECK(&at_once[1] == first); // a later append moves no photon
+            const std::vector<photon_t*>& pointers = at_once.pointers();
+            CHECK(std::all_of(pointers.begin(), pointers.end(), [](const photon_t* p) { return p != nullptr; }));
+        }
+    }
+}
+
+TEST_CASE("pointer_storage::append with a finish that throws leaves the storage as it was", "[storage]") {
+    photon::pointer_storage s;
+    s.push_back(photon_t({1, 0, 0}, {0, 1, 0}));
+    std::vector<photon_t> from(20000, photon_t({2, 0, 0}, {0, 1, 0}));
+    from[15000] = photon_t({-1, 0, 0}, {0, 1, 0});
+    const auto refuse_negative = [](const photon_t& p) {
+        if (p.position().x < 0) throw std::domain_error("negative x");
+        return p;
+    };
+    CHECK_THROWS_AS(s.append(from, 2, refuse_negative), std::domain_error);
+    REQUIRE(s.size() == 1);
+    CHECK(s[0].position().x == 1.0);
+    s.push_back(photon_t({3, 0, 0}, {0, 1, 0})); // and it goes on working
+    CHECK(s.size() == 2);
+    CHECK(s[1].position().x == 3.0);
 }

@@ -2,17 +2,21 @@
 /// \file
 /// Photon storage policies: where the tracer puts the photons that stick.
 /// - `pointer_storage` (spec): the assignment's `std::vector<photon_t*>`, each pointer into a
-///   `std::deque` the storage owns, so nothing is owned by hand: no leak, no double free, and the
-///   pointers stay valid as photons are added;
+///   block of photons the storage owns, so nothing is owned by hand: no leak, no double free, and
+///   the pointers stay valid as photons are added (a block never moves or grows past its size);
 /// - `contiguous_storage` (physical): a plain `std::vector<photon_t>`.
-/// Both are read with `size()`, `operator[]` and range-for, yielding `const photon_t&`.
+/// Both are read with `size()`, `operator[]` and range-for, yielding `const photon_t&`, and both
+/// take a pass's photons at once with `append(from, threads, finish)`, which the tracer uses.
+#include <photon/core/parallel.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/store/photon_storage.hpp>
 
+#include <algorithm>
 #include <concepts>
 #include <cstddef>
-#include <deque>
 #include <iterator>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace photon {
@@ -25,6 +29,12 @@ public:
     void push_back(const photon_t& p) { photons_.push_back(p); }
     void reserve(std::size_t n) { photons_.reserve(n); }
     void clear() noexcept { photons_.clear(); }
+    /// Appends finish(p) for each p of `from`, in order (`threads` unused: one vector's growth).
+    template <class Finish>
+    void append(const std::vector<photon_t>& from, unsigned /*threads*/, const Finish& finish) {
+        photons_.reserve(photons_.size() + from.size());
+        for (const photon_t& p : from) photons_.push_back(finish(p));
+    }
     [[nodiscard]] std::size_t size() const noexcept { return photons_.size(); }
     [[nodiscard]] const photon_t& operator[](std::size_t i) const noexcept { return photons_[i]; }
     [[nodiscard]] const_iterator begin() const noexcept { return photons_.begin(); }
@@ -61,28 +71,52 @@ public:
     };
 
     pointer_storage() = default;
-    pointer_storage(const pointer_storage& other) : owned_(other.owned_) { relink(); }
-    // A deque's move keeps its elements in place, so the pointers stay valid; libstdc++'s deque
-    // move constructor allocates, so neither move is noexcept.
-    pointer_storage(pointer_storage&&) = default;
+    pointer_storage(const pointer_storage& other) { copy_from(other); }
+    // Moving the vectors keeps every block where it is, so the pointers stay valid.
+    pointer_storage(pointer_storage&&) noexcept = default;
     pointer_storage& operator=(const pointer_storage& other) {
         if (this != &other) {
-            owned_ = other.owned_;
-            relink();
+            pointer_storage copy(other);
+            *this = std::move(copy);
         }
         return *this;
     }
-    pointer_storage& operator=(pointer_storage&&) = default;
+    pointer_storage& operator=(pointer_storage&&) noexcept = default;
     ~pointer_storage() = default;
 
     void push_back(const photon_t& p) {
-        owned_.push_back(p);
-        pointers_.push_back(&owned_.back());
+        if (blocks_.empty() || blocks_.back().size == blocks_.back().capacity)
+            add_block(std::max<std::size_t>(single_block, pointers_.size() / 2));
+        pointers_.push_back(nullptr); // may throw: before the photon is made
+        block& b = blocks_.back();
+        pointers_.back() = std::construct_at(b.data.get() + b.size, p);
+        ++b.size;
+    }
+    /// Appends finish(p) for each p of `from`, in order, into one new block; the copying and the
+    /// pointers are shared among `threads` threads (parallel_for), each writing its own photons.
+    /// If `finish` throws, the storage is left as it was.
+    template <class Finish>
+    void append(const std::vector<photon_t>& from, unsigned threads, const Finish& finish) {
+        if (from.empty()) return;
+        const std::size_t n = from.size(), first = pointers_.size();
+        block& b = add_block(n);     // if the next line throws, this block stays empty
+        pointers_.resize(first + n);
+        b.size = n;
+        photon_t* const to = b.data.get();
+        try {
+            parallel_for(n, threads, std::size_t(1) << 13, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t i = begin; i < end; ++i) pointers_[first + i] = std::construct_at(to + i, finish(from[i]));
+            });
+        } catch (...) { // a throwing finish: the storage as it was
+            pointers_.resize(first);
+            blocks_.pop_back();
+            throw;
+        }
     }
     void reserve(std::size_t n) { pointers_.reserve(n); }
     void clear() noexcept {
         pointers_.clear();
-        owned_.clear();
+        blocks_.clear();
     }
     [[nodiscard]] std::size_t size() const noexcept { return pointers_.size(); }
     [[nodiscard]] const photon_t& operator[](std::size_t i) const noexcept { return *pointers_[i]; }
@@ -94,13 +128,37 @@ public:
     [[nodiscard]] const std::vector<photon_t*>& pointers() const noexcept { return pointers_; }
 
 private:
-    void relink() {
-        pointers_.clear();
-        pointers_.reserve(owned_.size());
-        for (auto& p : owned_) pointers_.push_back(&p);
+    // Photons are made in place in raw memory and never destroyed one by one, so they must be
+    // trivially copyable and destructible (a photon is a few vectors).
+    static_assert(std::is_trivially_copyable_v<photon_t> && std::is_trivially_destructible_v<photon_t>);
+    static constexpr std::size_t single_block = 1024; // photons in push_back's first block
+
+    struct release {
+        std::size_t capacity;
+        void operator()(photon_t* p) const noexcept { std::allocator<photon_t>().deallocate(p, capacity); }
+    };
+    // `capacity` photons of raw memory, the first `size` of them made.
+    struct block {
+        std::unique_ptr<photon_t, release> data;
+        std::size_t size = 0, capacity = 0;
+    };
+
+    block& add_block(std::size_t capacity) {
+        blocks_.reserve(blocks_.size() + 1); // before allocating, so nothing leaks if it throws
+        block b{std::unique_ptr<photon_t, release>(std::allocator<photon_t>().allocate(capacity), release{capacity}), 0,
+                capacity};
+        return blocks_.emplace_back(std::move(b));
     }
 
-    std::deque<photon_t> owned_;
+    void copy_from(const pointer_storage& other) {
+        if (other.pointers_.empty()) return;
+        pointers_.resize(other.pointers_.size());
+        block& b = add_block(other.pointers_.size());
+        for (std::size_t i = 0; i < other.pointers_.size(); ++i) pointers_[i] = std::construct_at(b.data.get() + i, *other.pointers_[i]);
+        b.size = other.pointers_.size();
+    }
+
+    std::vector<block> blocks_;
     std::vector<photon_t*> pointers_;
 };
 

@@ -151,9 +151,15 @@ public:
         out.photons.reserve(n);
         out.stats = trace_pass<photon_t>(kind, n, policy, [&](std::size_t, std::vector<photon_t>& records,
                                                               std::uint64_t emitted) {
-            for (photon_t& p : records) {
-                p.set_power(flux_.finish(p.power(), emitted));
-                out.photons.push_back(p);
+            const auto finish = [&](const photon_t& p) {
+                photon_t q = p;
+                q.set_power(flux_.finish(p.power(), emitted));
+                return q;
+            };
+            if constexpr (requires { out.photons.append(records, 1u, finish); }) {
+                out.photons.append(records, thread_count(), finish);
+            } else {
+                for (const photon_t& p : records) out.photons.push_back(finish(p));
             }
         });
         return out;
