@@ -19,7 +19,7 @@
 
 namespace {
 using scene_t = photon::scene<photon::sphere, photon::plane>;
-constexpr std::size_t photons = 10'000;
+constexpr std::size_t caustic_photons = 10'000;
 constexpr std::uint64_t seed = 7;
 const photon::dvec3 sphere_center{4, 2, -1}; // airball's "vitreous"
 constexpr double sphere_radius = 2;
@@ -41,7 +41,7 @@ patch caustic_patch(photon::dvec3 light, double ior) {
     for (std::uint32_t i = 0; i < s.surfaces().size(); ++i)
         if (s.surfaces()[i].name == "floor") floor = i;
     photon::photon_tracer<scene_t, Bundle> tracer(s, photon::test::options_with(seed));
-    const auto r = tracer.shoot_caustic(photons);
+    const auto r = tracer.shoot_caustic(caustic_photons);
     patch out;
     out.stored = r.photons.size();
     double sx = 0, sz = 0, sxx = 0, szz = 0;
@@ -74,7 +74,7 @@ void check_beneath_far_side(const patch& p, photon::dvec3 light) {
 } // namespace
 
 TEST_CASE("caustic focus on airball: beneath the sphere, opposite the light, moving against it", "[conformance][caustic]") {
-    INFO("seed " << seed << ", " << photons << " caustic photons a run");
+    INFO("seed " << seed << ", " << caustic_photons << " caustic photons a run");
     const photon::dvec3 original{4, 4.3, 1};
     const photon::dvec3 moved[] = {{2.5, 4.3, 1}, {5.5, 4.3, 1}, {4, 4.3, 0.5}};
     const patch home = caustic_patch<photon::spec_bundle>(original, 1.000293);
@@ -89,7 +89,7 @@ TEST_CASE("caustic focus on airball: beneath the sphere, opposite the light, mov
 }
 
 TEST_CASE("caustic spread: spec tighter than Snell at ior 1.000293; Snell at ior 1.5 focuses", "[conformance][caustic]") {
-    INFO("seed " << seed << ", " << photons << " caustic photons a run");
+    INFO("seed " << seed << ", " << caustic_photons << " caustic photons a run");
     const photon::dvec3 light{4, 4.3, 1};
     const patch spec = caustic_patch<photon::spec_bundle>(light, 1.000293);
     const patch snell_air = caustic_patch<snell_bundle>(light, 1.000293);

@@ -6,11 +6,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace photon::test {
 
@@ -74,5 +77,22 @@ indexed_mesh<T> as(const indexed_mesh<double>& m) {
     out.dropped_faces = m.dropped_faces;
     return out;
 }
+
+/// A fresh folder of the temporary directory, named for `prefix` and the process, removed with it.
+struct scratch_dir {
+    std::filesystem::path dir;
+    explicit scratch_dir(const std::string& prefix)
+        : dir(std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()))) {
+        std::filesystem::create_directories(dir);
+    }
+    scratch_dir(const scratch_dir&) = delete;
+    scratch_dir& operator=(const scratch_dir&) = delete;
+    ~scratch_dir() { std::filesystem::remove_all(dir); }
+    /// Writes `bytes` as the file `name` in it, byte for byte, and returns its path.
+    std::filesystem::path write(const std::string& name, const std::string& bytes) const {
+        std::ofstream(dir / name, std::ios::binary) << bytes;
+        return dir / name;
+    }
+};
 
 } // namespace photon::test

@@ -12,17 +12,6 @@ using namespace photon;
 
 namespace {
 
-struct scratch {
-    std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                ("photon-test-bad-" + std::to_string(::getpid()));
-    scratch() { std::filesystem::create_directories(dir); }
-    ~scratch() { std::filesystem::remove_all(dir); }
-    std::filesystem::path write(const std::string& name, const std::string& bytes) const {
-        std::ofstream(dir / name, std::ios::binary) << bytes;
-        return dir / name;
-    }
-};
-
 // The message read_mesh_file throws, or "no error".
 std::string error_of(const std::filesystem::path& p) {
     try {
@@ -47,7 +36,7 @@ const std::string three_vertices = "0 0 0\n1 0 0\n0 1 0\n";
 
 TEST_CASE("bad OFF files: the message names the file, the line and column, and the fault",
           "[mesh][io][bad]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-bad-");
     const auto check = [&](const std::string& name, const std::string& text,
                            const std::string& expected) {
         const auto p = s.write(name, text);
@@ -100,7 +89,7 @@ TEST_CASE("bad OFF files: the message names the file, the line and column, and t
 }
 
 TEST_CASE("a mesh_read_error carries the file, line and column", "[mesh][io][bad]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-bad-");
     const auto p = s.write("nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
     try {
         (void)read_mesh_file(p);
@@ -122,7 +111,7 @@ TEST_CASE("a mesh_read_error carries the file, line and column", "[mesh][io][bad
 
 TEST_CASE("bad OBJ files: the message names the file, the line and column, and the fault",
           "[mesh][io][bad]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-bad-");
     const auto check = [&](const std::string& name, const std::string& text,
                            const std::string& expected) {
         const auto p = s.write(name, text);
@@ -152,7 +141,7 @@ TEST_CASE("bad OBJ files: the message names the file, the line and column, and t
 
 TEST_CASE("bad ASCII PLY files: the message names the file, the line and column, and the fault",
           "[mesh][io][bad]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-bad-");
     const auto check = [&](const std::string& name, const std::string& text,
                            const std::string& expected) {
         const auto p = s.write(name, text);
@@ -210,7 +199,7 @@ TEST_CASE("bad ASCII PLY files: the message names the file, the line and column,
 
 TEST_CASE("bad binary PLY files: the message names the file, the byte and the fault",
           "[mesh][io][bad]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-bad-");
     const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
                                "property float x\nproperty float y\nproperty float z\n"
                                "element face 1\nproperty list uchar int vertex_indices\n"
@@ -263,7 +252,7 @@ TEST_CASE("bad binary PLY files: the message names the file, the byte and the fa
 
 TEST_CASE("bad STL files: the message names the file, the line (or byte) and the fault",
           "[mesh][io][bad]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-bad-");
     const auto check = [&](const std::string& name, const std::string& bytes,
                            const std::string& expected) {
         const auto p = s.write(name, bytes);
@@ -316,7 +305,7 @@ TEST_CASE("a header's counts are checked before anything is reserved", "[mesh][i
     // by the claim (OpenMesh's readers reserve it: std::bad_alloc). The fuzz target holds every
     // input to -malloc_limit_mb=256 (tests/fuzz/run), and the seeds include these files; a
     // replaced operator new to measure the largest allocation here would fight ASan's.
-    const scratch s;
+    const test::scratch_dir s("photon-test-bad-");
     struct bad_file {
         std::string name, bytes, message;
     };

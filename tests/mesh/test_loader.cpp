@@ -12,17 +12,6 @@ namespace {
 
 using mesh_scene = scene<sphere, plane, mesh>;
 
-struct scratch {
-    std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                ("photon-test-loader-" + std::to_string(::getpid()));
-    scratch() { std::filesystem::create_directories(dir); }
-    ~scratch() { std::filesystem::remove_all(dir); }
-    std::filesystem::path write(const std::string& name, const std::string& text) const {
-        std::ofstream(dir / name) << text;
-        return dir / name;
-    }
-};
-
 // A description with one glass material and one mesh block at scene.txt:7:1.
 mesh_scene_description one_mesh(const mesh_description& g) {
     mesh_scene_description d;
@@ -50,7 +39,7 @@ const std::string octahedron = "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\
 
 TEST_CASE("a mesh block is read, scaled, rotated and translated, in that order",
           "[mesh][loader]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-loader-");
     mesh_description g;
     g.file = "octahedron.off";
     g.resolved_file = s.write("octahedron.off", octahedron).string();
@@ -77,7 +66,7 @@ TEST_CASE("a mesh block is read, scaled, rotated and translated, in that order",
 }
 
 TEST_CASE("a negative scale mirrors the mesh and keeps its faces facing out", "[mesh][loader]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-loader-");
     mesh_description g;
     g.resolved_file = s.write("octahedron.off", octahedron).string();
     g.scale = -1.0;
@@ -89,7 +78,7 @@ TEST_CASE("a negative scale mirrors the mesh and keeps its faces facing out", "[
 }
 
 TEST_CASE("mesh block errors are parse errors at the block", "[mesh][loader]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-loader-");
     const auto error_of = [](const mesh_description& g) -> std::string {
         try {
             (void)make_scene<mesh_scene>(one_mesh(g));
@@ -143,7 +132,7 @@ TEST_CASE("mesh block errors are parse errors at the block", "[mesh][loader]") {
 
 TEST_CASE("degenerate faces are skipped and counted in a warning at the block",
           "[mesh][loader]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-loader-");
     // The octahedron plus a face repeating a vertex (dropped by the reader) and a zero-area face
     // on three collinear new vertices (dropped by the mesh build).
     std::string text = octahedron;
@@ -161,7 +150,7 @@ TEST_CASE("degenerate faces are skipped and counted in a warning at the block",
 }
 
 TEST_CASE("an inside-out closed mesh is reversed, with a warning", "[mesh][loader]") {
-    const scratch s;
+    const test::scratch_dir s("photon-test-loader-");
     std::string text = octahedron;
     // Reverse every face: "3 a b c" becomes "3 a c b".
     std::string out;

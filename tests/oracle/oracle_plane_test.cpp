@@ -28,7 +28,7 @@
 
 namespace {
 using EK = CGAL::Exact_predicates_exact_constructions_kernel;
-constexpr int rays_per_case = 100'000;
+constexpr int plane_rays_per_case = 100'000;
 
 template <class T>
 EK::Point_3 point(const photon::vec3<T>& v) { return {double(v.x), double(v.y), double(v.z)}; }
@@ -46,7 +46,7 @@ plane_figures run_plane_case(bool nearly_parallel, std::uint64_t seed) {
     const double eps = std::numeric_limits<T>::epsilon(), u = eps / 2;
     photon::oracle::generator gen(seed);
     plane_figures out;
-    for (int i = 0; i < rays_per_case; ++i) {
+    for (int i = 0; i < plane_rays_per_case; ++i) {
         const auto p = gen.plane<T>(nearly_parallel);
         const photon::basic_plane<T> pl{p.normal, p.distance};
         const photon::basic_ray<T> ray(p.origin, p.direction);
@@ -104,7 +104,7 @@ plane_figures run_plane_case(bool nearly_parallel, std::uint64_t seed) {
 template <class T>
 double rate_bound(bool nearly_parallel) {
     if (nearly_parallel) return 12.0 / 30.0;
-    return std::is_same_v<T, float> ? 6.0 / rays_per_case : 0.0;
+    return std::is_same_v<T, float> ? 6.0 / plane_rays_per_case : 0.0;
 }
 
 template <class T>

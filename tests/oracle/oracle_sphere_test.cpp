@@ -38,7 +38,7 @@ using EK = CGAL::Exact_predicates_exact_constructions_kernel;
 using SK = CGAL::Exact_predicates_exact_constructions_kernel_with_sqrt;
 using photon::oracle::sphere_kind;
 
-constexpr int rays_per_case = 100'000;
+constexpr int sphere_rays_per_case = 100'000;
 constexpr int exact_points_per_case = 2'000;
 
 template <class K, class T>
@@ -79,7 +79,7 @@ sphere_figures<T, A> run_sphere_case(sphere_kind kind, std::uint64_t seed) {
     const double eps = std::numeric_limits<T>::epsilon();
     photon::oracle::generator gen(seed);
     sphere_figures<T, A> out;
-    for (int i = 0; i < rays_per_case; ++i) {
+    for (int i = 0; i < sphere_rays_per_case; ++i) {
         const auto p = gen.sphere<T>(kind);
         const photon::basic_sphere<T, A> s{p.center, p.radius};
         const auto hit = s.intersect(photon::basic_ray<T>(p.origin, p.direction), T(0), std::numeric_limits<T>::infinity());
@@ -139,7 +139,7 @@ sphere_figures<T, A> run_sphere_case(sphere_kind kind, std::uint64_t seed) {
 template <class T>
 double robust_rate_bound(sphere_kind kind) {
     if (kind != sphere_kind::generic) return 18.0 / photon::oracle::tangent_spread;
-    return std::is_same_v<T, float> ? 10.0 / rays_per_case : 0.0;
+    return std::is_same_v<T, float> ? 10.0 / sphere_rays_per_case : 0.0;
 }
 
 template <class T, class A>
