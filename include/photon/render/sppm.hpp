@@ -501,7 +501,14 @@ private:
         // them in the lower half of the film, so 2 halves cap the merge at 1.8x). One range on
         // one thread, or for a wave small enough.
         const unsigned parts = options_.photons_per_iteration < 8192 || threads() == 1 ? 1u : 4 * threads();
-        std::vector<sppm_split_log> logs(std::min(wave, batches), sppm_split_log(phi_.size(), parts));
+        // The logs are kept from one iteration to the next (cleared, not freed): made afresh, their
+        // growth cost ~1,200 page faults an iteration on 2 threads (mirror-caustic 320 x 240,
+        // 100,000 photons), and faults taken by two threads of one process at once contend.
+        const std::size_t count = std::min(wave, batches);
+        if (wave_logs_.size() != count || (count > 0 && (wave_logs_.front().parts() != parts ||
+                                                         wave_logs_.front().pixels() != phi_.size())))
+            wave_logs_.assign(count, sppm_split_log(phi_.size(), parts));
+        std::vector<sppm_split_log>& logs = wave_logs_;
         for (std::size_t b0 = 0; b0 < batches; b0 += wave) {
             const std::span<sppm_split_log> these(logs.data(), std::min(batches, b0 + wave) - b0);
             timed(profile_.photons, [&] { trace_batches(key, b0, these); });
@@ -579,6 +586,7 @@ private:
     std::vector<double> radii_;  // this iteration's: radius_ where a visible point is, else 0
     std::vector<dvec3> centres_; // this iteration's visible points' positions (0 where none)
     hash_grid grid_;
+    std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
     sppm_profile profile_;
 };
 
