@@ -26,7 +26,7 @@ if(TARGET photon-shoot AND TARGET photon::openmesh)
 endif()
 if(TARGET photon-render)
   photon_add_test(test_examples_render photon_render_test.cpp photon_render_light_trace_test.cpp
-                  photon_render_sppm_test.cpp SEPARATE)
+                  photon_render_sppm_test.cpp)
   target_compile_definitions(test_examples_render PRIVATE PHOTON_RENDER="$<TARGET_FILE:photon-render>")
   add_dependencies(test_examples_render photon-render)
 endif()

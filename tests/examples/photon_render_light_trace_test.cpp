@@ -17,6 +17,9 @@
 
 namespace fs = std::filesystem;
 
+// Its own namespace: the test executable is one translation unit (a unity build) with the other
+// sources, whose file-local helpers have the same names.
+namespace light_trace_test {
 namespace {
 std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -103,3 +106,5 @@ TEST_CASE("photon-render --method light-trace: --photons 1 exits 2 and writes no
     CHECK(!fs::exists(dir / "x.pfm"));
     CHECK(!fs::exists(dir / "x.png"));
 }
+
+} // namespace light_trace_test

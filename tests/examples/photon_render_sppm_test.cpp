@@ -18,6 +18,9 @@
 
 namespace fs = std::filesystem;
 
+// Its own namespace: the test executable is one translation unit (a unity build) with the other
+// sources, whose file-local helpers have the same names.
+namespace sppm_test {
 namespace {
 
 std::string slurp(const fs::path& p) {
@@ -143,3 +146,5 @@ TEST_CASE("photon-render sppm: bad options exit 2, name the option, write nothin
         CHECK_FALSE(fs::exists(dir / "x.png"));
     }
 }
+
+} // namespace sppm_test

@@ -20,6 +20,9 @@
 
 namespace fs = std::filesystem;
 
+// Its own namespace: the test executable is one translation unit (a unity build) with the other
+// sources, whose file-local helpers have the same names.
+namespace render_test {
 namespace {
 struct run_result {
     int status;
@@ -170,3 +173,5 @@ TEST_CASE("photon-render: bad input exits 2, names the option or FILE:LINE:COLUM
         CHECK(fs::is_empty(out.parent_path()));
     }
 }
+
+} // namespace render_test

@@ -1,4 +1,4 @@
-photon_add_test(test_io io_test.cpp output_folder_test.cpp output_plan_test.cpp SEPARATE)
+photon_add_test(test_io io_test.cpp output_folder_test.cpp output_plan_test.cpp)
 
 # PLY files read back by a reader that is not ours: OpenMesh's (when the extension is built).
 if(TARGET photon::openmesh)

@@ -14,6 +14,9 @@
 
 using photon::dvec3;
 
+// Its own namespace: the test executable is one translation unit (a unity build) with the other
+// sources, whose file-local helpers have the same names.
+namespace io_test {
 namespace {
 std::filesystem::path fresh_dir(const std::string& name) {
     const auto dir = std::filesystem::temp_directory_path() / ("photon-io-test-" + name);
@@ -151,3 +154,5 @@ TEST_CASE("read_positions reads a file that cannot seek, such as a pipe", "[io]"
     CHECK(back[1] == dvec3(4, 5, 6));
     std::filesystem::remove_all(dir);
 }
+
+} // namespace io_test

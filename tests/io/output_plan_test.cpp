@@ -17,6 +17,9 @@
 #include <string>
 #include <vector>
 
+// Its own namespace: the test executable is one translation unit (a unity build) with the other
+// sources, whose file-local helpers have the same names.
+namespace plan_test {
 namespace {
 
 // `prefix` then `k` (appended, not `operator+`: GCC 12 warns falsely on "f" + std::to_string(k)).
@@ -200,3 +203,5 @@ TEST_CASE("add_photon_files writes the spec's text files, the bytes of the seria
     }
     std::filesystem::remove_all(dir);
 }
+
+} // namespace plan_test
