@@ -247,9 +247,9 @@ public:
         if (!camera_taken_) throw std::logic_error("sppm: trace_photons before take_camera");
         const std::uint64_t key = std::uint64_t(done_) + 1;
         const auto [b0, b1] = share_range(batch_count(), share);
-        std::vector<std::vector<sppm_splat>> logs(b1 - b0);
-        timed(profile_.photons, [&] { trace_batches(key, b0, std::span(logs)); });
-        return encode_splats(logs, owner_bounds());
+        shard_logs_.resize(b1 - b0); // kept between iterations, as photon_pass's are; cleared as traced
+        timed(profile_.photons, [&] { trace_batches(key, b0, std::span(shard_logs_)); });
+        return encode_splats(shard_logs_, owner_bounds());
     }
 
     /// Sharded step 4: every share's photon bytes, in rank order: this process's section of each,
@@ -587,6 +587,7 @@ private:
     std::vector<dvec3> centres_; // this iteration's visible points' positions (0 where none)
     hash_grid grid_;
     std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
+    std::vector<std::vector<sppm_splat>> shard_logs_; // trace_photons' logs, kept the same way
     sppm_profile profile_;
 };
 
