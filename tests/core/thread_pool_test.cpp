@@ -85,6 +85,44 @@ TEST_CASE("thread_pool runs a task once on each helper and the caller, on thread
     for (const auto& id : first) CHECK(grown.count(id) == 1);
 }
 
+TEST_CASE("thread_pool refuses a second call while one runs, from any thread, its own included", "[core][parallel]") {
+    thread_pool pool;
+    std::atomic<int> refused{0}, granted{0};
+    auto inner = [&]() noexcept { granted.fetch_add(1); };
+    auto task = [&]() noexcept {
+        // Every participant asks for the pool it is running in: the caller's thread too.
+        if (pool.try_run(1, inner)) granted.fetch_add(1);
+        else refused.fetch_add(1);
+    };
+    REQUIRE(pool.try_run(2, task));
+    CHECK(refused.load() == 3);
+    CHECK(granted.load() == 0);
+    REQUIRE(pool.try_run(1, inner)); // free again once the call returned
+    CHECK(granted.load() == 2);
+}
+
+TEST_CASE("parallel_for runs on the shared pool's threads, the same ones call after call", "[core][parallel]") {
+    std::mutex m;
+    std::set<std::thread::id> before, after;
+    const auto collect = [&](std::set<std::thread::id>& into) {
+        // 2 chunks that wait for each other: each of the 2 threads takes exactly one.
+        std::atomic<int> arrived{0};
+        parallel_for(2, 2, 1, [&](std::size_t, std::size_t) {
+            arrived.fetch_add(1);
+            while (arrived.load() < 2) std::this_thread::yield();
+            const std::lock_guard lock(m);
+            into.insert(std::this_thread::get_id());
+        });
+    };
+    collect(before);
+    // What shows the pool is used: it has made a thread (a fallback to threads of the call's own
+    // would leave it empty). Equal ids alone would not: an exited thread's id can be reused.
+    REQUIRE(thread_pool::shared().size() >= 1);
+    collect(after);
+    CHECK(before.size() == 2);
+    CHECK(before == after);
+}
+
 TEST_CASE("a parallel_for inside a parallel_for's body makes its own threads and stays right", "[core][parallel]") {
     // The outer call holds the shared pool, so every inner one is refused it and falls back.
     constexpr std::size_t outer = 8, inner = 1000;
@@ -122,5 +160,10 @@ TEST_CASE("a chunk's exception reaches the caller, and the pool works after it",
                                  }),
                     std::runtime_error);
     CHECK(calls.load() >= 1);
+    // The pool was given back despite the exception, and parallel_for still works.
+    int ran = 0;
+    auto task = [&]() noexcept { ++ran; };
+    CHECK(thread_pool::shared().try_run(0, task));
+    CHECK(ran == 1);
     CHECK(each_once(visits(3000, 2, 10)));
 }

@@ -5,14 +5,14 @@
 /// times, so threads made afresh each call cost ~1.5 % of a small render's time. A kept thread
 /// sleeps on its own futex (std::atomic::wait) between calls and wakes when given a task.
 ///
-/// One call at a time: `try_run` claims the pool, or returns false at once when another call holds
-/// it (a parallel_for inside a parallel_for's body, or two user threads calling at once); the
-/// caller then makes threads of its own, as parallel_for always did, so no call waits for another.
+/// One call at a time: `try_run` claims the pool (an atomic flag, so the claiming thread may ask
+/// again from inside its own task), or returns false at once when another call holds it (a
+/// parallel_for inside a parallel_for's body, or two user threads calling at once); the caller then
+/// makes threads of its own, as parallel_for always did, so no call waits for another.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -32,9 +32,11 @@ public:
         for (auto& w : workers_) w->thread.join();
     }
 
-    /// The pool parallel_for uses: made on first use, its threads joined at exit.
+    /// The pool parallel_for uses, made on first use and never destroyed: its threads sleep until
+    /// the process ends, so a parallel_for during static destruction, or from a thread still
+    /// running at exit, still finds it.
     [[nodiscard]] static thread_pool& shared() {
-        static thread_pool pool;
+        static thread_pool& pool = *new thread_pool;
         return pool;
     }
 
@@ -51,12 +53,19 @@ public:
     /// The same with the task as a function and its argument: `run(task)` on each thread. (The
     /// template above is only this call: what does not depend on the task is compiled once.)
     [[gnu::noinline]] bool try_run(unsigned helpers, void (*run)(const void*) noexcept, const void* task) {
-        const std::unique_lock lock(busy_, std::try_to_lock);
-        if (!lock.owns_lock()) return false;
+        if (busy_.exchange(true, std::memory_order_acquire)) return false;
+        struct release {
+            std::atomic<bool>& busy;
+            ~release() { busy.store(false, std::memory_order_release); }
+        } const claimed{busy_};
         while (workers_.size() < helpers) {
-            auto w = std::make_unique<worker>();
-            w->thread = std::jthread([&self = *w, this] { loop(self); });
-            workers_.push_back(std::move(w));
+            worker& w = *workers_.emplace_back(std::make_unique<worker>()); // may throw: nothing started
+            try {
+                w.thread = std::jthread([&w, this] { loop(w); });
+            } catch (...) { // no thread for it: it must not stay to be handed a task
+                workers_.pop_back();
+                throw;
+            }
         }
         remaining_.store(helpers, std::memory_order_relaxed);
         for (unsigned i = 0; i < helpers; ++i) {
@@ -72,16 +81,15 @@ public:
         return true;
     }
 
-    /// The threads made so far.
-    [[nodiscard]] std::size_t size() const {
-        const std::lock_guard lock(busy_);
-        return workers_.size();
-    }
+    /// The threads made so far (read it while no call runs).
+    [[nodiscard]] std::size_t size() const noexcept { return workers_.size(); }
 
 private:
-    // One kept thread. Its own cache line for `go`: the caller writes each worker's in turn.
+    // One kept thread. Its own cache line for `go`: the caller writes each worker's in turn. `go`
+    // is 4 bytes, the size libstdc++ waits on with a futex of its own (wider ones share a table of
+    // waiters); it is only compared for a change, so its wrapping is harmless.
     struct alignas(64) worker {
-        std::atomic<std::uint64_t> go{0}; // bumped once per task (and to stop)
+        std::atomic<std::uint32_t> go{0}; // bumped once per task (and to stop)
         void (*run)(const void*) noexcept = nullptr;
         const void* task = nullptr;
         bool stop = false; // written before the last bump of go, read after it
@@ -89,7 +97,7 @@ private:
     };
 
     void loop(worker& w) {
-        std::uint64_t seen = 0;
+        std::uint32_t seen = 0;
         for (;;) {
             w.go.wait(seen, std::memory_order_acquire);
             seen = w.go.load(std::memory_order_acquire);
@@ -101,7 +109,7 @@ private:
         }
     }
 
-    mutable std::mutex busy_;                      // held by the call that runs
+    std::atomic<bool> busy_{false};                // set by the call that runs
     std::vector<std::unique_ptr<worker>> workers_; // only grows; workers never move
     std::atomic<unsigned> remaining_{0};           // helpers still running the current task
 };

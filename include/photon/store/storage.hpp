@@ -30,10 +30,18 @@ public:
     void reserve(std::size_t n) { photons_.reserve(n); }
     void clear() noexcept { photons_.clear(); }
     /// Appends finish(p) for each p of `from`, in order (`threads` unused: one vector's growth).
+    /// If `finish` throws, the storage is left as it was.
     template <class Finish>
     void append(const std::vector<photon_t>& from, unsigned /*threads*/, const Finish& finish) {
-        photons_.reserve(photons_.size() + from.size());
-        for (const photon_t& p : from) photons_.push_back(finish(p));
+        const std::size_t first = photons_.size();
+        if (photons_.capacity() < first + from.size())
+            photons_.reserve(std::max(first + from.size(), 2 * photons_.capacity())); // amortised growth
+        try {
+            for (const photon_t& p : from) photons_.push_back(finish(p));
+        } catch (...) {
+            photons_.resize(first);
+            throw;
+        }
     }
     [[nodiscard]] std::size_t size() const noexcept { return photons_.size(); }
     [[nodiscard]] const photon_t& operator[](std::size_t i) const noexcept { return photons_[i]; }
@@ -94,7 +102,7 @@ public:
     }
     /// Appends finish(p) for each p of `from`, in order, into one new block; the copying and the
     /// pointers are shared among `threads` threads (parallel_for), each writing its own photons.
-    /// If `finish` throws, the storage is left as it was.
+    /// `finish` is called from several threads at once. If it throws, the storage is left as it was.
     template <class Finish>
     void append(const std::vector<photon_t>& from, unsigned threads, const Finish& finish) {
         if (from.empty()) return;
@@ -144,7 +152,9 @@ private:
     };
 
     block& add_block(std::size_t capacity) {
-        blocks_.reserve(blocks_.size() + 1); // before allocating, so nothing leaks if it throws
+        // Room for the block before its memory, so nothing leaks if this throws (doubling: one
+        // block a light a pass must not cost a copy of the list each).
+        if (blocks_.size() == blocks_.capacity()) blocks_.reserve(std::max<std::size_t>(8, 2 * blocks_.capacity()));
         block b{std::unique_ptr<photon_t, release>(std::allocator<photon_t>().allocate(capacity), release{capacity}), 0,
                 capacity};
         return blocks_.emplace_back(std::move(b));
