@@ -6,7 +6,7 @@ add_library(photon_catch_main STATIC catch_main.cpp)
 target_link_libraries(photon_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(photon_catch_main PUBLIC cxx_std_20)
 # The main is Catch2's whole runner (25 s at -O3, the longest compile in the tree); at -O1 it takes
-# a third of that. The assertions themselves are compiled in each test source, at the build's level.
+# 17 s. The assertions themselves are compiled in each test source, at the build's level.
 set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS -O1)
 
 # Catch2 2's one header costs ~1.2 s of every test source's compile. It is precompiled once, here,
@@ -19,20 +19,19 @@ target_precompile_headers(photon_catch_pch PRIVATE <catch2/catch.hpp>)
 set(PHOTON_SCENES_DIR ${PROJECT_SOURCE_DIR}/scenes)
 set(PHOTON_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# photon_add_test(NAME SOURCES... [SEPARATE] [LIBS libs...]): a Catch2 executable over
-# photon::photon, with warnings as errors, registered with ctest test by test.
+# photon_add_test(NAME SOURCES... [LIBS libs...]): a Catch2 executable over photon::photon, with
+# warnings as errors, registered with ctest test by test.
 function(photon_add_test name)
-  cmake_parse_arguments(arg "SEPARATE" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(arg "" "" "LIBS" ${ARGN})
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE photon::photon photon_catch_main photon_warnings ${arg_LIBS})
   target_precompile_headers(${name} REUSE_FROM photon_catch_pch)
   target_compile_options(${name} PRIVATE -Winvalid-pch)
   # One translation unit a test executable: its sources instantiate the same tracers, checkers and
   # scenes, which are then compiled once (test_check's three sources: 31 s as one, 69 s apart).
-  # SEPARATE: sources whose file-local helpers share names (not yet renamed), compiled apart.
-  if(NOT arg_SEPARATE)
-    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
-  endif()
+  # A source's file-local helpers must not share a name with another's (or sit in a namespace of
+  # the source's own).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   target_compile_definitions(${name} PRIVATE
     PHOTON_SCENES_DIR="${PHOTON_SCENES_DIR}" PHOTON_TEST_DATA_DIR="${PHOTON_TEST_DATA_DIR}")
   catch_discover_tests(${name} TEST_PREFIX "${name}/" PROPERTIES TIMEOUT 600)

@@ -504,13 +504,11 @@ private:
         // The logs are kept from one iteration to the next (cleared, not freed): made afresh, their
         // growth cost ~1,200 page faults an iteration on 2 threads (mirror-caustic 320 x 240,
         // 100,000 photons), and faults taken by two threads of one process at once contend.
-        const std::size_t count = std::min(wave, batches);
-        if (wave_logs_.size() != count || (count > 0 && (wave_logs_.front().parts() != parts ||
-                                                         wave_logs_.front().pixels() != phi_.size())))
-            wave_logs_.assign(count, sppm_split_log(phi_.size(), parts));
-        std::vector<sppm_split_log>& logs = wave_logs_;
+        // The film, the threads and the batches are the renderer's own, fixed at construction, so
+        // the logs are made at the first iteration only.
+        if (wave_logs_.empty()) wave_logs_.assign(std::min(wave, batches), sppm_split_log(phi_.size(), parts));
         for (std::size_t b0 = 0; b0 < batches; b0 += wave) {
-            const std::span<sppm_split_log> these(logs.data(), std::min(batches, b0 + wave) - b0);
+            const std::span<sppm_split_log> these(wave_logs_.data(), std::min(batches, b0 + wave) - b0);
             timed(profile_.photons, [&] { trace_batches(key, b0, these); });
             timed(profile_.merge, [&] { merge(these); });
         }

@@ -66,8 +66,6 @@ public:
     }
     /// How many parts.
     [[nodiscard]] std::size_t parts() const noexcept { return parts_.size(); }
-    /// How many pixels the parts cover.
-    [[nodiscard]] std::size_t pixels() const noexcept { return bounds_.back(); }
     /// Part t's splats, in photon order.
     [[nodiscard]] const std::vector<sppm_splat>& part(std::size_t t) const noexcept { return parts_[t].splats; }
     /// The splats of every part.
