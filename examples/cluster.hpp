@@ -10,6 +10,7 @@
 #include <photon/trace/batch_sharing.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <span>
@@ -37,6 +38,11 @@ public:
     [[nodiscard]] virtual int fail(int code, const std::string& message) = 0;
     /// Another process's failure reached this one: prints it; returns the exit status.
     [[nodiscard]] virtual int failed(const sharing_failure& e) = 0;
+    /// Collective: makes the ticket counter every process draws from (`take_ticket`).
+    virtual void start_tickets() = 0;
+    /// The shared counter's value, which this call adds 1 to (each value to one process, once):
+    /// SPPM's photon batches handed out as the processes come free. After `start_tickets`.
+    [[nodiscard]] virtual std::uint64_t take_ticket() = 0;
     /// Collective: every process's bytes in rank order, to every process.
     virtual void all_gather(std::span<const std::byte> mine, std::vector<std::byte>& all,
                             std::vector<std::size_t>& sizes) = 0;
@@ -66,6 +72,8 @@ public:
         return code;
     }
     [[nodiscard]] int failed(const sharing_failure& e) override { return fail(e.code, e.what()); }
+    void start_tickets() override { tickets_ = 0; }
+    [[nodiscard]] std::uint64_t take_ticket() override { return tickets_++; }
     void all_gather(std::span<const std::byte> mine, std::vector<std::byte>& all,
                     std::vector<std::size_t>& sizes) override {
         all.assign(mine.begin(), mine.end());
@@ -77,6 +85,7 @@ public:
 
 private:
     std::string program_;
+    std::uint64_t tickets_ = 0;
 };
 
 } // namespace photon::examples

@@ -34,6 +34,8 @@ public:
         std::fprintf(stderr, "%s: rank %u of %u stops: %s\n", program_.c_str(), group_.rank(), group_.ranks(), e.what());
         return e.code == 0 ? 1 : e.code;
     }
+    void start_tickets() override { (void)group_.tickets(); }
+    [[nodiscard]] std::uint64_t take_ticket() override { return group_.tickets().take(); }
     void all_gather(std::span<const std::byte> mine, std::vector<std::byte>& all,
                     std::vector<std::size_t>& sizes) override {
         group_.all_gather(mine, all, sizes);

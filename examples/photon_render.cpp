@@ -276,15 +276,19 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             };
             photon::sppm_renderer renderer(scene, view, how.sppm, how.shared);
             // Several ranks: each iteration shared through the cluster's all-gather (render/sppm_shard.hpp),
-            // after a round in which the ranks agree whether one was interrupted.
-            photon::concatenating_exchange exchange(
+            // after a round in which the ranks agree whether one was interrupted; the photon
+            // batches handed out from the cluster's tickets as the ranks come free.
+            const bool shared_run = processes.ranks() > 1;
+            if (shared_run) processes.start_tickets();
+            photon::ticketed_exchange exchange(
                 photon::sppm_share{processes.rank(), processes.ranks()},
                 [&processes](std::span<const std::byte> mine, std::vector<std::byte>& all, std::vector<std::size_t>& sizes) {
                     processes.all_gather(mine, all, sizes);
-                });
+                },
+                [&processes] { return processes.take_ticket(); });
             photon::sppm_sent sent;
             std::size_t state_sent = 0; // the state rounds' bytes (before each image written)
-            const bool shared_run = processes.ranks() > 1;
+            int state_rounds = 0;
             start = clock_type::now();
             double stops_used = 0.0;
             int written = 0;
@@ -302,7 +306,10 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                 completed = done;
                 per = seconds_since(start) / done;
                 if (how.checkpoint > 0 && done % how.checkpoint == 0 && done < how.sppm.iterations) {
-                    if (shared_run) state_sent += photon::gather_state(renderer, exchange); // each rank owns only its rows
+                    if (shared_run) { // each rank owns only its rows
+                        state_sent += photon::gather_state(renderer, exchange);
+                        ++state_rounds;
+                    }
                     if (processes.root()) write_image(renderer.image(), stops_used);
                     written = done;
                 }
@@ -310,7 +317,10 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             bar.finish();
             const int done = renderer.iterations_done();
             const double total = seconds_since(start);
-            if (shared_run && done > 0 && written != done) state_sent += photon::gather_state(renderer, exchange);
+            if (shared_run && done > 0 && written != done) {
+                state_sent += photon::gather_state(renderer, exchange);
+                ++state_rounds;
+            }
             // Each rank's stages (processor seconds) and waits in the rounds, for rank 0 to print.
             std::vector<std::vector<std::byte>> stages;
             if (shared_run) {
@@ -325,17 +335,17 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             std::printf("render   sppm %d iteration%s in %.3f s (%.3g s an iteration)%s\n", done, done == 1 ? "" : "s", total,
                         done > 0 ? total / done : 0.0, interrupted ? "; interrupted" : "");
             if (shared_run && done > 0) {
-                // Rank 0's share: its rows' pixels and its batches' photons (sppm_wire.hpp's sizes).
+                // Rank 0's share: its rows' pixels and the photons of the batches it was handed
+                // (sppm_wire.hpp's sizes).
                 const auto [row0, row1] = photon::share_range(std::size_t(view.height), exchange.share());
-                const std::size_t batches = (how.sppm.photons_per_iteration + how.sppm.batch_size - 1) / how.sppm.batch_size;
-                const auto [b0, b1] = photon::share_range(batches, exchange.share());
                 const double pixels = double((row1 - row0) * std::size_t(view.width));
-                const double photons = double(std::min(how.sppm.photons_per_iteration, b1 * how.sppm.batch_size) - b0 * how.sppm.batch_size);
+                const double photons = double(sent.traced) / done;
                 std::printf("exchange rank 0 of %u sent an iteration %.1f bytes a pixel of its %g (visible points, radii) and "
-                            "%.1f bytes a photon of its %g (splats, a section an owner); and %.1f bytes a pixel once (its "
-                            "pixels' state, for the image)\n",
+                            "%.1f bytes a photon of its %g (splats, a section an owner; the batches handed out as it came "
+                            "free); and %.1f bytes a pixel an image written (its pixels' state)\n",
                             processes.ranks(), double(sent.camera) / done / pixels, pixels,
-                            double(sent.photons) / done / photons, photons, double(state_sent) / pixels);
+                            photons > 0.0 ? double(sent.photons) / done / photons : 0.0, photons,
+                            double(state_sent) / std::max(1, state_rounds) / pixels);
                 for (std::size_t r = 0; r < stages.size(); ++r) {
                     double t[7] = {};
                     if (stages[r].size() == sizeof t) std::memcpy(t, stages[r].data(), sizeof t);

@@ -63,6 +63,24 @@ if(TARGET photon-render-mpi)
                   --checkpoint 2 --seed 9 --threads 2 --no-progress --out @OUT@/sppm.pfm)
 endif()
 
+# photon::mpi::sppm_rank_exchange (the library's SPPM exchange over a process_group): every rank's
+# image, radii and counts after iterate_sharded and gather_state equal one process's; 1-3 ranks,
+# and 2 ranks x 2 threads
+add_executable(sppm_rank_exchange sppm_rank_exchange.cpp)
+target_link_libraries(sppm_rank_exchange PRIVATE photon::mpi photon_warnings)
+target_compile_definitions(sppm_rank_exchange PRIVATE PHOTON_SCENES_DIR="${PHOTON_SCENES_DIR}")
+foreach(case n1:1:1 n2:2:1 n3:3:1 n2.threads2:2:2)
+  string(REPLACE ":" ";" case ${case})
+  list(GET case 0 name)
+  list(GET case 1 ranks)
+  list(GET case 2 threads)
+  add_test(NAME mpi.sppm_exchange.${name}
+           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=${ranks} -DPROGRAM=$<TARGET_FILE:sppm_rank_exchange>
+                   -DARGS=${threads} "-DPASSED=image, radii and counts equal one process's"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/every_rank_passes.cmake)
+  set_tests_properties(mpi.sppm_exchange.${name} PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
+endforeach()
+
 # failing_rank: a failure at each point, on a middle rank (and rank 0 for the write), of 3
 function(photon_mpi_fails name ranks phase bad message)
   add_test(NAME mpi.fails.${name}

@@ -4,9 +4,14 @@
 // the pixels of its rows), must end, after the state round, with exactly the one-process image,
 // radii and counts, on every rank, for R = 1, 2, 3 (and threads inside a rank). Before the state
 // round a rank's own pixels already hold the one-process state.
-// The comparison can fail: the same parts merged in another rank order give other bits. Malformed
-// parts are refused with an error, never read past their end. And the driver photon-render-mpi
-// uses (iterate_sharded, any_stops) over a blocking exchange between threads.
+// The batches may be handed out in any split and order (a claim, or tickets from a shared counter
+// as photon-render-mpi's ranks draw them): the parts list their batches and every owner merges in
+// batch order, so the bits are the same. The comparison can fail: batches relabelled so that the
+// owners merge in another order give other bits. Malformed parts (and a batch in two parts or in
+// none) are refused with an error, never read past their end. And the driver photon-render-mpi
+// uses (iterate_sharded, any_stops) over a blocking exchange between threads, with and without
+// tickets.
+#include <photon/random/pcg32.hpp>
 #include <photon/render/sppm.hpp>
 #include <photon/render/sppm_shard.hpp>
 #include <photon/scene/build.hpp>
@@ -18,7 +23,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <barrier>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <span>
@@ -119,12 +126,21 @@ TEST_CASE("sppm sharded: R = 1, 2, 3 simulated ranks give the one-process bits o
         }
 }
 
-TEST_CASE("sppm sharded: the merge order matters (parts taken out of rank order give other bits)", "[render][sppm][shard]") {
+TEST_CASE("sppm sharded: the merge is in batch order, whatever the parts' order", "[render][sppm][shard]") {
     const scene_t s = cornell();
     sppm_renderer<scene_t> one(s, *s.view(), options(), shared(1));
     for (int i = 0; i < iterations; ++i) one.iterate();
-    const auto r = run_ranks(s, 3, {1}, [](std::vector<bytes>& parts) { std::reverse(parts.begin(), parts.end()); });
-    CHECK_FALSE(r[0].image() == one.image());
+    // The parts handed over in reverse rank order: each lists its batches, so the same bits.
+    const auto reversed = run_ranks(s, 3, {1}, [](std::vector<bytes>& parts) { std::reverse(parts.begin(), parts.end()); });
+    CHECK(reversed[0].image() == one.image());
+    // The comparison can fail: rank 0's batches (0-2) relabelled as rank 2's first three (6-8) and
+    // those as 0-2, so every owner adds rank 2's splats first: other sums, other bits.
+    const auto relabelled = run_ranks(s, 3, {1}, [](std::vector<bytes>& parts) {
+        for (std::size_t j = 0; j < 3; ++j)
+            std::swap_ranges(parts[0].begin() + std::ptrdiff_t(8 + 4 * j), parts[0].begin() + std::ptrdiff_t(12 + 4 * j),
+                             parts[2].begin() + std::ptrdiff_t(8 + 4 * j));
+    });
+    CHECK_FALSE(relabelled[0].image() == one.image());
 }
 
 TEST_CASE("sppm sharded: malformed or misordered parts are refused", "[render][sppm][shard]") {
@@ -143,22 +159,153 @@ TEST_CASE("sppm sharded: malformed or misordered parts are refused", "[render][s
     a.take_camera(camera);
     b.take_camera(camera);
     std::vector<bytes> photons{a.trace_photons({0, 2}), b.trace_photons({1, 2})};
-    REQUIRE(photons[0].size() > 16);
-    std::uint64_t first_section = 0; // rank 0's section of rank 0's part: its splats' count, then them
-    std::memcpy(&first_section, photons[0].data(), sizeof first_section);
-    REQUIRE(first_section > 0);
+    // A part: K batches (u64), their indices (K x u32), then owner 0's section: its splats' count
+    // in each batch (K x u64), then the splats (u32 pixel, 3 doubles).
+    std::uint64_t k = 0;
+    std::memcpy(&k, photons[0].data(), sizeof k);
+    REQUIRE(k == 5); // rank 0 of 2 traces batches 0-4 of 10
+    const std::size_t counts_at = 8 + 4 * std::size_t(k), splats_at = counts_at + 8 * std::size_t(k);
+    std::uint64_t first_count = 0; // rank 0's splats of batch 0
+    std::memcpy(&first_count, photons[0].data() + counts_at, sizeof first_count);
+    REQUIRE(first_count > 0);
     std::vector<bytes> longer = photons;
     longer[0].push_back(std::byte{0});
     CHECK_THROWS_WITH(a.take_photons(longer), Catch::Contains("left over"));
     CHECK_THROWS_WITH(b.take_photons(longer), Catch::Contains("left over")); // rank 1 skips section 0, still checks the end
     std::vector<bytes> bad_pixel = photons;
-    std::fill(bad_pixel[0].begin() + 8, bad_pixel[0].begin() + 12, std::byte{0xff}); // first splat's pixel
+    std::fill(bad_pixel[0].begin() + std::ptrdiff_t(splats_at), bad_pixel[0].begin() + std::ptrdiff_t(splats_at + 4),
+              std::byte{0xff}); // first splat's pixel
     CHECK_THROWS_WITH(a.take_photons(bad_pixel), Catch::Contains("out of"));
     // A splat of rank 1's pixel in rank 0's section: refused by its reader (the sections are by owner).
     std::vector<bytes> misplaced = photons;
     const std::uint32_t last_pixel = 64 * 48 - 1;
-    std::memcpy(misplaced[0].data() + 8, &last_pixel, sizeof last_pixel);
+    std::memcpy(misplaced[0].data() + splats_at, &last_pixel, sizeof last_pixel);
     CHECK_THROWS_WITH(a.take_photons(misplaced), Catch::Contains("out of [0, 1536)"));
+    // Batch lists: out of order, past the iteration's batches, in two parts, in none.
+    const auto with_batch = [&](std::size_t j, std::uint32_t b) {
+        std::vector<bytes> p = photons;
+        std::memcpy(p[0].data() + 8 + 4 * j, &b, sizeof b);
+        return p;
+    };
+    CHECK_THROWS_WITH(a.take_photons(with_batch(1, 0)), Catch::Contains("batch 0 out of order"));
+    CHECK_THROWS_WITH(a.take_photons(with_batch(4, 10)), Catch::Contains("batch 10 out of order or range"));
+    CHECK_THROWS_WITH(a.take_photons(with_batch(4, 5)), Catch::Contains("both hold batch 5")); // rank 1's first
+    CHECK_THROWS_WITH(b.take_photons(std::vector<bytes>{photons[0], photons[0]}), Catch::Contains("both hold batch 0"));
+    std::vector<bytes> one_part{photons[0], photons[0]};
+    std::uint64_t none = 0; // rank 1's part saying it traced nothing: no batch list, a count-less section a rank
+    one_part[1].assign(sizeof none, std::byte{0});
+    std::memcpy(one_part[1].data(), &none, sizeof none);
+    CHECK_THROWS_WITH(a.take_photons(one_part), Catch::Contains("do not hold batch 5"));
+    a.take_photons(photons); // and the parts as they were are taken
+}
+
+TEST_CASE("sppm sharded: batches handed out in any split and order give the one-process bits", "[render][sppm][shard]") {
+    // Lock-step ranks whose claims hand out the batches by a fixed random assignment (pcg32 seed
+    // 41), each rank's in a shuffled order: the parts list their batches and every owner merges
+    // them in batch order, so the image, radii and counts are one process's, bit for bit. A batch
+    // handed to two ranks, or to none, is refused (the counts would be wrong, not just the bits).
+    const scene_t s = cornell();
+    sppm_renderer<scene_t> one(s, *s.view(), options(), shared(1));
+    for (int i = 0; i < iterations; ++i) one.iterate();
+    constexpr std::size_t batches = 10;
+    pcg32 rng(41);
+    for (const unsigned ranks : {2u, 3u}) {
+        INFO(ranks << " ranks");
+        std::vector<sppm_renderer<scene_t>> r;
+        for (unsigned k = 0; k < ranks; ++k) r.emplace_back(s, *s.view(), options(), shared(1 + k % 2));
+        std::vector<std::size_t> handed(ranks, 0);
+        for (int i = 0; i < iterations; ++i) {
+            std::vector<std::vector<std::size_t>> given(ranks);
+            for (std::size_t b = 0; b < batches; ++b) given[rng.next() % ranks].push_back(b);
+            for (auto& g : given)
+                for (std::size_t j = g.size(); j > 1; --j) std::swap(g[j - 1], g[rng.next() % j]);
+            std::vector<bytes> camera(ranks), photons(ranks);
+            for (unsigned k = 0; k < ranks; ++k) camera[k] = r[k].trace_camera({k, ranks});
+            for (auto& each : r) each.take_camera(camera);
+            for (unsigned k = 0; k < ranks; ++k) {
+                std::size_t next = 0;
+                photons[k] = r[k].trace_photons({k, ranks}, [&](std::size_t n) {
+                    REQUIRE(n == batches);
+                    return next < given[k].size() ? given[k][next++] : n;
+                });
+                handed[k] += given[k].size();
+            }
+            for (auto& each : r) each.take_photons(photons);
+        }
+        std::vector<bytes> state(ranks);
+        for (unsigned k = 0; k < ranks; ++k) state[k] = r[k].own_state();
+        for (unsigned k = 0; k < ranks; ++k) {
+            INFO("rank " << k << " was handed " << handed[k] << " batches");
+            r[k].take_state(state);
+            CHECK(r[k].image() == one.image());
+            CHECK(r[k].radii() == one.radii());
+            CHECK(r[k].counts() == one.counts());
+        }
+    }
+    // Batch 3 handed to both ranks, then to neither.
+    for (const bool twice : {true, false}) {
+        INFO((twice ? "batch 3 twice" : "batch 3 to no rank"));
+        sppm_renderer<scene_t> a(s, *s.view(), options(), shared(1)), b(s, *s.view(), options(), shared(1));
+        std::vector<bytes> camera{a.trace_camera({0, 2}), b.trace_camera({1, 2})};
+        a.take_camera(camera);
+        b.take_camera(camera);
+        const auto list = [](std::vector<std::size_t> l) {
+            return [l, next = std::size_t(0)](std::size_t n) mutable { return next < l.size() ? l[next++] : n; };
+        };
+        std::vector<bytes> photons{a.trace_photons({0, 2}, list({0, 1, 2, 3, 4})),
+                                   b.trace_photons({1, 2}, list(twice ? std::vector<std::size_t>{3, 5, 6, 7, 8, 9}
+                                                                     : std::vector<std::size_t>{5, 6, 7, 8, 9}))};
+        if (!twice) photons[0] = a.trace_photons({0, 2}, list({0, 1, 2, 4}));
+        CHECK_THROWS_WITH(a.take_photons(photons), Catch::Contains(twice ? "both hold batch 3" : "do not hold batch 3"));
+    }
+    // A claim that hands a batch to the same rank twice is refused as it is made.
+    sppm_renderer<scene_t> a(s, *s.view(), options(), shared(1));
+    std::vector<bytes> camera{a.trace_camera({0, 1})};
+    a.take_camera(camera);
+    CHECK_THROWS_WITH(a.trace_photons({0, 1}, [](std::size_t) { return std::size_t(2); }),
+                      Catch::Contains("batch 2 claimed twice"));
+}
+
+TEST_CASE("sppm_batch_tickets: each iteration's batches once over the processes, one closing ticket each", "[render][sppm][shard]") {
+    // R processes drawing from one counter in a random interleaving (pcg32 seed 43), the counter
+    // never reset: in every iteration each batch goes to exactly one process and each process
+    // draws exactly one closing ticket (value B), for B = 1, 7, 10 and R = 1, 2, 3.
+    pcg32 rng(43);
+    for (const unsigned ranks : {1u, 2u, 3u})
+        for (const std::size_t batches : {std::size_t(1), std::size_t(7), std::size_t(10)}) {
+            INFO(ranks << " processes, " << batches << " batches");
+            std::uint64_t counter = 0;
+            const auto take = [&counter] { return counter++; };
+            std::vector<sppm_batch_tickets<decltype(take)>> t;
+            for (unsigned k = 0; k < ranks; ++k) t.emplace_back(ranks, take);
+            for (int iteration = 0; iteration < 4; ++iteration) {
+                std::vector<int> got(batches, 0);
+                std::vector<bool> closed(ranks, false);
+                for (unsigned open = ranks; open > 0;) {
+                    const unsigned k = unsigned(rng.next() % ranks);
+                    if (closed[k]) continue;
+                    const std::size_t b = t[k](batches);
+                    if (b == batches) {
+                        closed[k] = true;
+                        --open;
+                    } else {
+                        REQUIRE(b < batches);
+                        ++got[b];
+                    }
+                }
+                CHECK(std::count(got.begin(), got.end(), 1) == std::ptrdiff_t(batches));
+            }
+            CHECK(counter == 4 * (batches + ranks));
+        }
+    // A process that skips its closing ticket falls behind the counter: its next draw is refused.
+    std::uint64_t counter = 0;
+    const auto take = [&counter] { return counter++; };
+    sppm_batch_tickets<decltype(take)> a(2, take), b(2, take);
+    CHECK(a(2) == 0);
+    CHECK(a(2) == 1);
+    CHECK(a(2) == 2); // a's closing ticket: its next iteration starts at 2 + 2 = 4
+    // b never draws its closing ticket (3), so a's first draw of the next iteration is 3, below 4.
+    CHECK_THROWS_WITH(a(2), Catch::Contains("batch ticket 3 outside this iteration's [4, 8)"));
 }
 
 namespace {
@@ -187,7 +334,66 @@ private:
     unsigned rank_;
 };
 
+/// thread_exchange that also hands out the batches, from one atomic counter (an
+/// `sppm_claiming_exchange`); rank k sleeps k x 300 us before each draw, so the ranks are handed
+/// different numbers of batches, as ranks on machines of different speeds are.
+class ticketed_thread_exchange : public thread_exchange {
+public:
+    struct take {
+        std::atomic<std::uint64_t>* counter;
+        std::uint64_t operator()() const { return counter->fetch_add(1); }
+    };
+    ticketed_thread_exchange(hall& h, unsigned rank, std::atomic<std::uint64_t>& counter)
+        : thread_exchange(h, rank), rank_(rank), tickets_(unsigned(h.slots.size()), take{&counter}) {}
+    [[nodiscard]] std::size_t claim_batch(std::size_t batches) {
+        std::this_thread::sleep_for(std::chrono::microseconds(300 * rank_));
+        return tickets_(batches);
+    }
+
+private:
+    unsigned rank_;
+    sppm_batch_tickets<take> tickets_;
+};
+
 } // namespace
+
+// The batches handed out from a shared counter, as photon-render-mpi hands them out: the ranks
+// take different numbers of batches (rank 0, never sleeping, takes the most), and every rank ends
+// with the one-process image.
+TEST_CASE("sppm sharded: batches handed out as ranks come free give the one-process bits", "[render][sppm][shard]") {
+    static_assert(sppm_claiming_exchange<ticketed_thread_exchange>, "the test's exchange must hand out batches");
+    static_assert(!sppm_claiming_exchange<thread_exchange>, "a plain exchange must take the fixed shares");
+    const scene_t s = cornell();
+    sppm_renderer<scene_t> one(s, *s.view(), options(), shared(1));
+    for (int i = 0; i < iterations; ++i) one.iterate();
+    for (const unsigned ranks : {2u, 3u}) {
+        INFO(ranks << " ranks");
+        thread_exchange::hall h(ranks);
+        std::atomic<std::uint64_t> counter{0};
+        std::vector<film> images(ranks);
+        std::vector<std::size_t> traced(ranks, 0);
+        {
+            std::vector<std::jthread> pool;
+            for (unsigned k = 0; k < ranks; ++k)
+                pool.emplace_back([&, k] {
+                    ticketed_thread_exchange e(h, k, counter);
+                    sppm_renderer<scene_t> r(s, *s.view(), options(), shared(1 + k % 2));
+                    for (int i = 0; i < iterations; ++i) traced[k] += iterate_sharded(r, e).traced;
+                    (void)gather_state(r, e);
+                    images[k] = r.image();
+                });
+        }
+        std::size_t all = 0;
+        for (unsigned k = 0; k < ranks; ++k) {
+            INFO("rank " << k << " traced " << traced[k] << " photons");
+            CHECK(images[k] == one.image());
+            all += traced[k];
+        }
+        CHECK(all == iterations * options().photons_per_iteration);
+        CHECK(traced[0] > traced[ranks - 1]); // handed out, not the fixed shares (equal within a batch)
+        CHECK(counter.load() == iterations * (10 + ranks)); // 10 batches and a closing ticket a rank
+    }
+}
 
 // iterate_sharded and any_stops as photon-render-mpi drives them, over a blocking exchange: R
 // ranks on R threads (each rank on 1 or 2 threads of its own), stopping together after iteration

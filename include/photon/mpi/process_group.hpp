@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// `photon::mpi::process_group`: what a program run under mpirun needs, on top of the environment:
-/// the photon passes' `batch_exchange`, checks, failure, an allgather of bytes and a film whose
+/// the photon passes' `batch_exchange`, a ticket counter, checks, failure, an allgather of bytes and a film whose
 /// rows are shared among the ranks. Every method is a collective (every rank calls it, in the
 /// same order) built of status rounds (collective.hpp), so a rank that fails at any point makes
 /// every rank throw `sharing_failure` with its message at the next collective, and never hangs.
@@ -10,6 +10,7 @@
 #include <photon/mpi/batch_exchange.hpp>
 #include <photon/mpi/collective.hpp>
 #include <photon/mpi/environment.hpp>
+#include <photon/mpi/shared_counter.hpp>
 #include <photon/render/film.hpp>
 #include <photon/trace/batch_sharing.hpp>
 
@@ -43,6 +44,16 @@ public:
     }
     /// The exchange, once `sharing` made it (else null).
     [[nodiscard]] const batch_exchange* exchange() const noexcept { return exchange_.get(); }
+
+    /// Collective (its first call, after a status round): the counter from which the ranks draw
+    /// tickets (shared_counter.hpp: SPPM's photon batches handed out as ranks come free).
+    [[nodiscard]] shared_counter& tickets() {
+        if (!tickets_) {
+            check(); // a rank that failed stops every rank here, before the window's collective
+            tickets_ = std::make_unique<shared_counter>(comm_);
+        }
+        return *tickets_;
+    }
 
     /// Collective: throws `sharing_failure` on every rank when some rank failed.
     void check() { mpi::check(comm_); }
@@ -93,6 +104,7 @@ private:
     MPI_Comm comm_;
     unsigned rank_, ranks_;
     std::unique_ptr<batch_exchange> exchange_;
+    std::unique_ptr<shared_counter> tickets_; // freed (a collective) before exchange_, as every rank does
 };
 
 } // namespace photon::mpi

@@ -39,10 +39,12 @@
 /// Sharded (several processes, rendering-notes "Past one machine"; sppm_wire.hpp): instead of
 /// `iterate()`, every process calls `trace_camera(share)` (its contiguous rows: the pixels it
 /// owns), hands every process's bytes, in rank order, to `take_camera` (the other rows' visible
-/// points and radii, for its photons' grid), then `trace_photons(share)` (its contiguous batches,
-/// their splats in a section an owner) and every process's bytes, in rank order, to `take_photons`:
-/// it merges its own section of each part into its own pixels and updates them. Rank order is batch
-/// order, so each owner merges its pixels' splats in the order one process does and holds their
+/// points and radii, for its photons' grid), then `trace_photons(share)` (its contiguous batches)
+/// or `trace_photons(share, claim)` (the batches `claim` hands it as it comes free, so that a
+/// process slowed down by its machine takes fewer), their splats in a section an owner, and every
+/// process's bytes to `take_photons`: it merges its own section of each part into its own pixels,
+/// in batch order (the parts list their batches), and updates them. So each owner merges its
+/// pixels' splats in the order one process does, whoever traced which batch, and holds their
 /// one-process state; `own_state` / `take_state` (one round, before an image) give every process
 /// every pixel's. The transport (MPI, or threads in a test) is the caller's; nothing here knows it.
 #include <photon/core/parallel.hpp>
@@ -72,6 +74,7 @@
 #include <ctime>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -241,15 +244,59 @@ public:
         camera_taken_ = true;
     }
 
-    /// Sharded step 3: this share's photon batches traced into splat logs, as bytes: one section
-    /// per owning process, in rank order (sppm_wire.hpp; after `take_camera` of this iteration).
+    /// Sharded step 3: this share's contiguous photon batches traced into splat logs, as bytes:
+    /// the batches, then one section per owning process, in rank order (sppm_wire.hpp; after
+    /// `take_camera` of this iteration).
     [[nodiscard]] std::vector<std::byte> trace_photons(sppm_share share) {
-        if (!camera_taken_) throw std::logic_error("sppm: trace_photons before take_camera");
-        const std::uint64_t key = std::uint64_t(done_) + 1;
         const auto [b0, b1] = share_range(batch_count(), share);
-        shard_logs_.resize(b1 - b0); // kept between iterations, as photon_pass's are; cleared as traced
-        timed(profile_.photons, [&] { trace_batches(key, b0, std::span(shard_logs_)); });
-        return encode_splats(shard_logs_, owner_bounds());
+        std::size_t next = b0;
+        return trace_photons(share, [&](std::size_t batches) { return next < b1 ? next++ : batches; });
+    }
+
+    /// Sharded step 3, the batches handed out: `claim(B)` (B = the iteration's batch count) returns
+    /// the next batch for this process to trace, or B when none is left; the processes' claims
+    /// together must hand out every batch of [0, B) once (`take_photons` checks). It is called on
+    /// this thread only (an MPI program's funneled thread), a wave of 2 batches a thread at a time,
+    /// and after it has returned B it is not called again this iteration: each process makes
+    /// exactly one closing call an iteration (`sppm_batch_tickets` counts on it).
+    template <class Claim>
+    [[nodiscard]] std::vector<std::byte> trace_photons(sppm_share share, Claim&& claim) {
+        if (!camera_taken_) throw std::logic_error("sppm: trace_photons before take_camera");
+        if (share.rank != share_.rank || share.ranks != share_.ranks)
+            throw std::logic_error("sppm: trace_photons with another share than trace_camera's");
+        const std::uint64_t key = std::uint64_t(done_) + 1;
+        const std::size_t batches = batch_count();
+        if (batches > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("sppm: 2^32 photon batches or more an iteration");
+        // One log a batch of the iteration, kept between iterations (cleared as traced, as
+        // photon_pass's are); a process fills only those of the batches it is handed.
+        if (shard_logs_.size() != batches) shard_logs_.resize(batches);
+        std::vector<std::uint32_t> mine, wave;
+        std::vector<char> claimed(batches, 0);
+        const std::size_t wave_size = 2 * std::size_t(threads());
+        timed(profile_.photons, [&] {
+            for (bool more = true; more;) {
+                wave.clear();
+                while (wave.size() < wave_size) {
+                    const std::size_t b = claim(batches);
+                    if (b >= batches) {
+                        more = false;
+                        break;
+                    }
+                    if (claimed[b]) throw std::logic_error("sppm: batch " + std::to_string(b) + " claimed twice");
+                    claimed[b] = 1;
+                    wave.push_back(std::uint32_t(b));
+                }
+                trace_batches(key, mine.size(), wave.size(), [&](std::size_t j) { return std::size_t(wave[j]); },
+                              [&](std::size_t j) -> std::vector<sppm_splat>& { return shard_logs_[wave[j]]; });
+                mine.insert(mine.end(), wave.begin(), wave.end());
+                std::sort(mine.begin(), mine.end()); // claims from a shared counter are increasing already
+            }
+        });
+        traced_ = 0;
+        for (const std::uint32_t b : mine)
+            traced_ += std::min(options_.photons_per_iteration, (std::size_t(b) + 1) * options_.batch_size) - std::size_t(b) * options_.batch_size;
+        return encode_splats(std::span<const std::uint32_t>(mine),
+                             [&](std::uint32_t b) -> const std::vector<sppm_splat>& { return shard_logs_[b]; }, owner_bounds());
     }
 
     /// Sharded step 4: every share's photon bytes, in rank order: this process's section of each,
@@ -258,12 +305,24 @@ public:
     void take_photons(std::span<const std::vector<std::byte>> parts) {
         if (!camera_taken_) throw std::logic_error("sppm: take_photons before take_camera");
         const std::vector<std::size_t> bounds = owner_bounds();
-        std::vector<std::vector<sppm_splat>> logs(parts.size());
+        const std::size_t batches = batch_count();
+        std::vector<sppm_decoded_part> decoded(parts.size());
         timed(profile_.merge, [&] {
             parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
                 for (std::size_t r = begin; r < end; ++r)
-                    logs[r] = decode_splats(parts[r], bounds, share_.rank, "photon part " + std::to_string(r));
+                    decoded[r] = decode_splats(parts[r], bounds, share_.rank, batches, "photon part " + std::to_string(r));
             });
+            // Every batch in exactly one part; merged in batch order, as one process merges them.
+            std::vector<std::span<const sppm_splat>> logs(batches);
+            std::vector<char> seen(batches, 0);
+            for (std::size_t r = 0; r < decoded.size(); ++r)
+                for (const sppm_batch_splats& b : decoded[r].batches) {
+                    if (seen[b.batch]) throw std::runtime_error("sppm: photon parts " + std::to_string(r) + " and another both hold batch " + std::to_string(b.batch));
+                    seen[b.batch] = 1;
+                    logs[b.batch] = b.splats;
+                }
+            if (std::find(seen.begin(), seen.end(), char(0)) != seen.end())
+                throw std::runtime_error("sppm: the photon parts do not hold batch " + std::to_string(std::find(seen.begin(), seen.end(), char(0)) - seen.begin()));
             merge(logs);
         });
         timed(profile_.update, [&] { update(); });
@@ -309,6 +368,8 @@ public:
 
     /// Iterations run so far.
     [[nodiscard]] int iterations_done() const noexcept { return done_; }
+    /// Sharded: the photons this process traced in its last `trace_photons`.
+    [[nodiscard]] std::size_t photons_traced() const noexcept { return traced_; }
 
     /// The image after the iterations so far: Ld / I + tau / (I P pi r^2) (black before any).
     [[nodiscard]] film image() const {
@@ -426,7 +487,7 @@ private:
     /// The fixed-order merge of whole logs (the sharded parts): the logs in order, each in photon
     /// order, into Phi and M. Thread t of T takes the pixels [n t / T, n (t + 1) / T) and skips the
     /// others' splats.
-    void merge(std::span<const std::vector<sppm_splat>> logs) {
+    void merge(std::span<const std::span<const sppm_splat>> logs) {
         std::size_t splats = 0;
         for (const auto& log : logs) splats += log.size();
         const unsigned t_count = splats < 8192 ? 1u : threads(); // a small merge is not worth the threads
@@ -455,24 +516,26 @@ private:
         });
     }
 
-    /// Traces batches b0, b0 + 1, ... (one a log: a vector or a split log) into `logs`, on the threads.
-    template <class Log>
-    void trace_batches(std::uint64_t key, std::size_t b0, std::span<Log> logs) {
+    /// Traces n batches, the j-th being batch `batch(j)` of the iteration, into `log_of(j)` (a
+    /// vector or a split log, cleared first), on the threads; `before`: batches this process traced
+    /// earlier in the iteration (for the progress report).
+    template <class Batch, class LogOf>
+    void trace_batches(std::uint64_t key, std::size_t before, std::size_t n, Batch&& batch, LogOf&& log_of) {
         const auto& lights = scene_->lights();
-        if (lights.empty()) return;
         const std::size_t total = options_.photons_per_iteration;
-        const std::vector<std::size_t> shares = physical_flux{}.shares(lights, total);
+        const std::vector<std::size_t> shares = lights.empty() ? std::vector<std::size_t>{} : physical_flux{}.shares(lights, total);
         std::vector<std::size_t> first(lights.size() + 1, 0); // photon g is light k's g - first[k]
         for (std::size_t k = 0; k < lights.size(); ++k) first[k + 1] = first[k] + shares[k];
         const sppm_events<Bsdf> policy{bsdf_, &grid_, &points_, &radii_};
-        const std::size_t batch = options_.batch_size, batches = batch_count();
+        const std::size_t size = options_.batch_size, batches = batch_count();
         std::atomic<std::size_t> traced{0};
         std::mutex progress_mutex;
-        parallel_for(logs.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t b = begin; b < end; ++b) {
-                Log& log = logs[b];
+        parallel_for(n, shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t j = begin; j < end; ++j) {
+                auto& log = log_of(j);
                 log.clear();
-                const std::size_t g0 = (b0 + b) * batch, g1 = std::min(total, g0 + batch);
+                if (lights.empty()) continue; // no photons: empty logs
+                const std::size_t g0 = batch(j) * size, g1 = std::min(total, g0 + size);
                 std::size_t k = 0;
                 for (std::size_t g = g0; g < g1; ++g) {
                     while (g >= first[k + 1]) ++k;
@@ -486,7 +549,7 @@ private:
                 const std::size_t done = traced.fetch_add(1) + 1;
                 if (shared_.progress) {
                     const std::lock_guard lock(progress_mutex);
-                    report(double(b0 + done) / double(batches + 1));
+                    report(double(before + done) / double(batches + 1));
                 }
             }
         });
@@ -509,7 +572,10 @@ private:
         if (wave_logs_.empty()) wave_logs_.assign(std::min(wave, batches), sppm_split_log(phi_.size(), parts));
         for (std::size_t b0 = 0; b0 < batches; b0 += wave) {
             const std::span<sppm_split_log> these(wave_logs_.data(), std::min(batches, b0 + wave) - b0);
-            timed(profile_.photons, [&] { trace_batches(key, b0, these); });
+            timed(profile_.photons, [&] {
+                trace_batches(key, b0, these.size(), [&](std::size_t j) { return b0 + j; },
+                              [&](std::size_t j) -> sppm_split_log& { return these[j]; });
+            });
             timed(profile_.merge, [&] { merge(these); });
         }
     }
@@ -574,6 +640,7 @@ private:
     render_options shared_;
     Bsdf bsdf_;
     int done_ = 0;
+    std::size_t traced_ = 0;     // sharded: photons of the last trace_photons
     bool camera_traced_ = false; // sharded: trace_camera ran this iteration
     bool camera_taken_ = false;  // sharded: take_camera ran this iteration
     sppm_share share_{};         // sharded: this process's place (its rows are the pixels it owns)
@@ -585,7 +652,7 @@ private:
     std::vector<dvec3> centres_; // this iteration's visible points' positions (0 where none)
     hash_grid grid_;
     std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
-    std::vector<std::vector<sppm_splat>> shard_logs_; // trace_photons' logs, kept the same way
+    std::vector<std::vector<sppm_splat>> shard_logs_; // trace_photons' logs, one a batch, kept the same way
     sppm_profile profile_;
 };
 

@@ -7,6 +7,10 @@
 ///   every process passes its bytes and gets every process's bytes back, in rank order; every
 ///   process calls it the same number of times in the same order (a failure is the exchange's to
 ///   propagate: it throws on every process, never hangs one);
+/// - an exchange may also hand out the photon batches, `claim_batch(B)` (an
+///   `sppm_claiming_exchange`, as `ticketed_exchange` over a shared counter does): each process
+///   then traces batches as it comes free instead of its fixed share, and a process slowed down
+///   by its machine takes fewer; the merge is in batch order either way, so the bits are the same;
 /// - `iterate_sharded` is two rounds: the camera parts, then the photon parts; every process then
 ///   holds the one-process state of the pixels it owns (its camera rows; the bits of `iterate()` on
 ///   one process, any thread counts), and the visible points and radii of all;
@@ -23,6 +27,7 @@
 #include <cstdint>
 #include <span>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -33,6 +38,47 @@ template <class E>
 concept sppm_exchange = requires(E& e, const E& ce, std::span<const std::byte> mine) {
     { ce.share() } -> std::same_as<sppm_share>;
     { e.all_gather(mine) } -> std::same_as<std::vector<std::vector<std::byte>>>;
+};
+
+/// An exchange that also hands out each iteration's photon batches (see the file comment):
+/// `claim_batch(B)` returns the next batch this process is to trace, or B when none is left.
+template <class E>
+concept sppm_claiming_exchange = sppm_exchange<E> && requires(E& e, std::size_t batches) {
+    { e.claim_batch(batches) } -> std::same_as<std::size_t>;
+};
+
+/// The batches of every iteration handed out from one counter the processes share (an MPI
+/// window's, an atomic in a test), never reset: `take()` returns its value and adds 1, each value
+/// to one process once. Iteration i's B batches are the tickets [base, base + B). A process that
+/// draws a ticket past them is done for the iteration (`sppm_renderer::trace_photons(share, claim)`
+/// makes no call after it), so each of the R processes draws exactly one such closing ticket an
+/// iteration, and the next iteration's base is base + B + R: every process works it out alone,
+/// with no round to reset the counter. The tickets of two iterations never mix: a process claims
+/// for iteration i + 1 only after the photon round of iteration i, which no process passes before
+/// every process has drawn its closing ticket. A ticket outside [base, base + B + R) means some
+/// process broke that rule: `std::logic_error`.
+template <class Take>
+class sppm_batch_tickets {
+public:
+    /// Tickets shared by `processes` processes, drawn with `take`.
+    sppm_batch_tickets(unsigned processes, Take take) : processes_(processes == 0 ? 1 : processes), take_(std::move(take)) {}
+
+    /// The next batch of this iteration's `batches` for this process, or `batches` when none is
+    /// left (this process's closing ticket: it draws no more this iteration).
+    [[nodiscard]] std::size_t operator()(std::size_t batches) {
+        const std::uint64_t t = take_();
+        if (t < base_ || t - base_ >= std::uint64_t(batches) + processes_)
+            throw std::logic_error("sppm: batch ticket " + std::to_string(t) + " outside this iteration's [" + std::to_string(base_) +
+                                   ", " + std::to_string(base_ + batches + processes_) + ")");
+        if (t - base_ < batches) return std::size_t(t - base_);
+        base_ += std::uint64_t(batches) + processes_;
+        return batches;
+    }
+
+private:
+    std::uint64_t processes_;
+    Take take_;
+    std::uint64_t base_ = 0;
 };
 
 /// An `sppm_exchange` over a concatenating all-gather `gather(mine, all, sizes)` (all: every
@@ -68,17 +114,36 @@ private:
     std::vector<std::size_t> sizes_;
 };
 
+/// A `concatenating_exchange` that also hands out the photon batches, by `sppm_batch_tickets` over
+/// `take` (the shared counter: every process's `take` draws from the same one); an
+/// `sppm_claiming_exchange`.
+template <class Gather, class Take>
+class ticketed_exchange : public concatenating_exchange<Gather> {
+public:
+    /// This process's `share`, its bytes through `gather`, its batches through `take`.
+    ticketed_exchange(sppm_share share, Gather gather, Take take)
+        : concatenating_exchange<Gather>(share, std::move(gather)), tickets_(share.ranks, std::move(take)) {}
+
+    /// The next batch for this process of an iteration's `batches` (`batches`: none left).
+    [[nodiscard]] std::size_t claim_batch(std::size_t batches) { return tickets_(batches); }
+
+private:
+    sppm_batch_tickets<Take> tickets_;
+};
+
 /// The bytes one process sent in one sharded iteration.
 struct sppm_sent {
     std::size_t camera = 0;  ///< its rows' visible points and radii
     std::size_t photons = 0; ///< its batches' splats, by owner
     double camera_wait = 0.0;  ///< seconds in the camera round (waiting for the slowest process included)
     double photon_wait = 0.0;  ///< seconds in the photon round
+    std::size_t traced = 0;    ///< photons it traced (its batches: a fixed share, or those handed out)
 
     /// Adds another iteration's figures (a run's totals).
     sppm_sent& operator+=(const sppm_sent& o) noexcept {
         camera += o.camera;
         photons += o.photons;
+        traced += o.traced;
         camera_wait += o.camera_wait;
         photon_wait += o.photon_wait;
         return *this;
@@ -100,7 +165,12 @@ sppm_sent iterate_sharded(Renderer& r, E& e) {
         return parts;
     };
     r.take_camera(round(r.trace_camera(s), sent.camera, sent.camera_wait));
-    r.take_photons(round(r.trace_photons(s), sent.photons, sent.photon_wait));
+    if constexpr (sppm_claiming_exchange<E>)
+        r.take_photons(round(r.trace_photons(s, [&e](std::size_t batches) { return e.claim_batch(batches); }), sent.photons,
+                             sent.photon_wait));
+    else
+        r.take_photons(round(r.trace_photons(s), sent.photons, sent.photon_wait));
+    sent.traced = r.photons_traced();
     return sent;
 }
 

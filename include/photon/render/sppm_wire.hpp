@@ -12,9 +12,12 @@
 ///   (`no_point`: no visible point, nothing follows) and position, normal, wo and the pixel's
 ///   current radius (10 doubles, what the other processes' photons need): 84 bytes a pixel that has
 ///   a visible point, 4 one that has none;
-/// - a photon part: per process r in rank order, a section of the splats on r's pixels: its splat
-///   count (u64), then per splat the pixel (u32) and f Phi (3 doubles): 28 bytes a splat, in the
-///   part's photon order; a process reads only its own section of each part;
+/// - a photon part: the batches it traced, K of them (u64), and their indices (K x u32, strictly
+///   increasing: a process may trace any batches, handed out as it comes free); then per process r
+///   in rank order a section of the splats on r's pixels: its splat count in each batch (K x u64),
+///   then per splat the pixel (u32) and f Phi (3 doubles), 28 bytes a splat, in batch order and in
+///   photon order within a batch; a process reads only its own section of each part, and merges
+///   the batches of all parts in batch order (every batch in exactly one part);
 /// - a state part (once, before the image is written): the first pixel and count (u64 each), then
 ///   per own pixel Ld, tau, r, N (8 doubles, 64 bytes);
 /// - a decoder checks sizes and indices and throws `std::runtime_error` on a malformed part.
@@ -125,60 +128,103 @@ inline constexpr std::size_t camera_wire_bytes = sizeof(std::uint32_t) + 10 * si
 /// Bytes a pixel takes in a state part.
 inline constexpr std::size_t state_wire_bytes = 8 * sizeof(double);
 
-/// The photon part of splat logs (in order): for each owner r (pixels [bounds[r], bounds[r + 1])),
-/// in rank order, a section of its splats, concatenated in log order.
-[[nodiscard]] inline std::vector<std::byte> encode_splats(std::span<const std::vector<sppm_splat>> logs,
-                                                          std::span<const std::size_t> bounds) {
-    const std::size_t owners = bounds.size() - 1;
-    std::vector<std::uint64_t> count(owners, 0);
+/// One batch's splats, as a photon part's section holds them for its owner.
+struct sppm_batch_splats {
+    std::uint32_t batch = 0;         ///< the batch's index in its iteration
+    std::span<const sppm_splat> splats; ///< into the decoded part's `splats`
+};
+
+/// What an owner reads of a photon part: its section, batch by batch.
+struct sppm_decoded_part {
+    std::vector<sppm_batch_splats> batches; ///< in increasing batch order
+    std::vector<sppm_splat> splats;         ///< the owner's splats of every batch, in order
+};
+
+/// The photon part of the splat logs of batches `batches` (strictly increasing; `log_of(b)`: batch
+/// b's splats in photon order) for owners whose pixels are [bounds[r], bounds[r + 1]) (see the
+/// file comment).
+template <class LogOf>
+[[nodiscard]] std::vector<std::byte> encode_splats(std::span<const std::uint32_t> batches, LogOf&& log_of,
+                                                   std::span<const std::size_t> bounds) {
+    const std::size_t owners = bounds.size() - 1, k = batches.size();
+    const auto owner = [&](const sppm_splat& s) {
+        return std::size_t(std::upper_bound(bounds.begin() + 1, bounds.end() - 1, std::size_t(s.pixel)) - (bounds.begin() + 1));
+    };
+    std::vector<std::uint64_t> count(owners * k, 0); // count[r * k + j]: owner r's splats of batch j
     std::size_t all = 0;
-    for (const auto& log : logs)
-        for (const sppm_splat& s : log) {
-            ++count[std::size_t(std::upper_bound(bounds.begin() + 1, bounds.end() - 1, std::size_t(s.pixel)) - (bounds.begin() + 1))];
+    for (std::size_t j = 0; j < k; ++j)
+        for (const sppm_splat& s : log_of(batches[j])) {
+            ++count[owner(s) * k + j];
             ++all;
         }
-    // Each splat written straight into its section: the sections' offsets from their counts.
-    std::vector<std::byte> out(owners * sizeof(std::uint64_t) + all * splat_wire_bytes);
-    std::vector<std::size_t> at(owners);
-    std::size_t offset = 0;
+    // Each splat written straight into its place: the sections' offsets from their counts.
+    const std::size_t head = sizeof(std::uint64_t) + k * sizeof(std::uint32_t);
+    std::vector<std::byte> out(head + owners * k * sizeof(std::uint64_t) + all * splat_wire_bytes);
+    const std::uint64_t k64 = k;
+    std::memcpy(out.data(), &k64, sizeof k64);
+    if (k > 0) std::memcpy(out.data() + sizeof k64, batches.data(), k * sizeof(std::uint32_t));
+    std::vector<std::size_t> at(owners); // where owner r's next splat goes
+    std::size_t offset = head;
     for (std::size_t r = 0; r < owners; ++r) {
-        std::memcpy(out.data() + offset, &count[r], sizeof count[r]);
-        at[r] = offset + sizeof count[r];
-        offset = at[r] + std::size_t(count[r]) * splat_wire_bytes;
+        std::size_t splats = 0;
+        for (std::size_t j = 0; j < k; ++j) splats += std::size_t(count[r * k + j]);
+        if (k > 0) std::memcpy(out.data() + offset, count.data() + r * k, k * sizeof(std::uint64_t));
+        at[r] = offset + k * sizeof(std::uint64_t);
+        offset = at[r] + splats * splat_wire_bytes;
     }
-    for (const auto& log : logs)
-        for (const sppm_splat& s : log) {
-            const auto r = std::size_t(std::upper_bound(bounds.begin() + 1, bounds.end() - 1, std::size_t(s.pixel)) - (bounds.begin() + 1));
-            std::byte* to = out.data() + at[r];
+    for (std::size_t j = 0; j < k; ++j)
+        for (const sppm_splat& s : log_of(batches[j])) {
+            std::byte* to = out.data() + at[owner(s)];
             std::memcpy(to, &s.pixel, sizeof s.pixel);
             const double v[3] = {s.value.x, s.value.y, s.value.z};
             std::memcpy(to + sizeof s.pixel, v, sizeof v);
-            at[r] += splat_wire_bytes;
+            at[owner(s)] += splat_wire_bytes;
         }
     return out;
 }
 
-/// The splats of owner `rank`'s section of a photon part (the owners' pixel `bounds` as in
-/// `encode_splats`), each pixel checked to be the owner's; the other sections are skipped (their
-/// sizes checked, so that the part ends where its last section does).
-[[nodiscard]] inline std::vector<sppm_splat> decode_splats(std::span<const std::byte> part, std::span<const std::size_t> bounds,
-                                                           unsigned rank, const std::string& what) {
+/// Owner `rank`'s section of a photon part (the owners' pixel `bounds` as in `encode_splats`):
+/// its splats batch by batch, each pixel checked to be the owner's and each batch index below
+/// `batch_count`; the other sections are skipped (their sizes checked, so that the part ends where
+/// its last section does).
+[[nodiscard]] inline sppm_decoded_part decode_splats(std::span<const std::byte> part, std::span<const std::size_t> bounds,
+                                                      unsigned rank, std::size_t batch_count, const std::string& what) {
     wire_reader r(part, what);
-    std::vector<sppm_splat> out;
+    const auto k64 = r.get<std::uint64_t>();
+    if (k64 > batch_count) r.fail("claims " + std::to_string(k64) + " batches of " + std::to_string(batch_count));
+    const std::size_t k = std::size_t(k64);
+    sppm_decoded_part out;
+    out.batches.resize(k);
+    for (std::size_t j = 0; j < k; ++j) {
+        const auto b = r.get<std::uint32_t>();
+        if (b >= batch_count || (j > 0 && b <= out.batches[j - 1].batch))
+            r.fail("batch " + std::to_string(b) + " out of order or range");
+        out.batches[j].batch = b;
+    }
+    std::vector<std::uint64_t> counts(k);
     for (std::size_t owner = 0; owner + 1 < bounds.size(); ++owner) {
-        const auto count = r.get<std::uint64_t>();
-        if (count > part.size() / splat_wire_bytes) r.fail("claims " + std::to_string(count) + " splats");
+        std::uint64_t splats = 0;
+        for (std::uint64_t& c : counts) {
+            c = r.get<std::uint64_t>();
+            if (c > part.size() / splat_wire_bytes || (splats += c) > part.size() / splat_wire_bytes)
+                r.fail("claims " + std::to_string(c) + " splats");
+        }
         if (owner != rank) {
-            r.skip(std::size_t(count) * splat_wire_bytes);
+            r.skip(std::size_t(splats) * splat_wire_bytes);
             continue;
         }
-        out.resize(static_cast<std::size_t>(count));
-        for (sppm_splat& s : out) {
+        out.splats.resize(static_cast<std::size_t>(splats));
+        for (sppm_splat& s : out.splats) {
             s.pixel = r.get<std::uint32_t>();
             if (s.pixel < bounds[owner] || s.pixel >= bounds[owner + 1])
                 r.fail("pixel " + std::to_string(s.pixel) + " out of [" + std::to_string(bounds[owner]) + ", " +
                        std::to_string(bounds[owner + 1]) + ")");
             s.value = r.get_vec();
+        }
+        std::size_t at = 0;
+        for (std::size_t j = 0; j < k; ++j) {
+            out.batches[j].splats = std::span<const sppm_splat>(out.splats.data() + at, std::size_t(counts[j]));
+            at += std::size_t(counts[j]);
         }
     }
     r.finish();

@@ -1,0 +1,90 @@
+// photon::mpi::sppm_rank_exchange (photon/mpi/sppm_exchange.hpp), the exchange a program of one's
+// own shares SPPM iterations through (photon-render-mpi goes through its cluster instead, so this
+// is the header's only test). Under `mpirun -n R` every rank renders cornell-glass 64 x 48 by
+// iterate_sharded and gather_state over `make_sppm_exchange(group)`, then compares, bit for bit,
+// its image, radii and counts with the ones it renders alone by iterate(): the one-process state.
+// Each rank computes that reference itself, so no byte of it travels. What the comparison catches
+// (tests/render/sppm_shard_test.cpp shows that parts merged out of rank order give other bits): a
+// share that is not {rank, ranks}, a gather that does not return the parts in rank order, and a
+// part cut or mixed up on the way. Also checked: the exchange's share, and that a rank that finds
+// a difference fails every rank (process_group::fail), so mpirun exits non-zero.
+//   sppm_rank_exchange [THREADS]   (a rank's threads; default 1)
+#include <photon/mpi/process_group.hpp>
+#include <photon/mpi/sppm_exchange.hpp>
+#include <photon/render/sppm.hpp>
+#include <photon/render/sppm_shard.hpp>
+#include <photon/scene/build.hpp>
+#include <photon/scene/parser.hpp>
+#include <photon/scene/plane.hpp>
+#include <photon/scene/scene.hpp>
+#include <photon/scene/sphere.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+namespace {
+
+using scene_t = photon::scene<photon::sphere, photon::plane>;
+
+photon::sppm_options options() {
+    photon::sppm_options o;
+    o.photons_per_iteration = 10'000;
+    o.initial_radius = 0.3;
+    o.batch_size = 1000; // 10 batches: 3 ranks take 3, 3, 4
+    return o;
+}
+
+photon::render_options shared(unsigned threads) {
+    photon::render_options s;
+    s.width = 64;
+    s.height = 48;
+    s.seed = 33;
+    s.threads = threads;
+    return s;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const photon::mpi::environment mpi(argc, argv);
+    photon::mpi::process_group group(mpi);
+    const std::string me = "sppm_rank_exchange: rank " + std::to_string(group.rank()) + " of " + std::to_string(group.ranks());
+    try {
+        const unsigned threads = argc > 1 ? unsigned(std::stoul(argv[1])) : 1u;
+        const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/cornell-glass.txt"));
+        constexpr int iterations = 3;
+
+        photon::sppm_renderer<scene_t> alone(scene, *scene.view(), options(), shared(1));
+        for (int i = 0; i < iterations; ++i) alone.iterate();
+        if (!(alone.image().mean().x > 0.0)) throw std::runtime_error("the one-process image is black: nothing to compare");
+
+        photon::sppm_renderer<scene_t> sharded(scene, *scene.view(), options(), shared(threads));
+        auto exchange = photon::mpi::make_sppm_exchange(group);
+        const photon::sppm_share s = exchange.share();
+        if (s.rank != group.rank() || s.ranks != group.ranks())
+            throw std::runtime_error("the exchange's share is {" + std::to_string(s.rank) + ", " + std::to_string(s.ranks) + "}");
+        std::size_t photon_bytes = 0;
+        for (int i = 0; i < iterations; ++i) photon_bytes += photon::iterate_sharded(sharded, exchange).photons;
+        (void)photon::gather_state(sharded, exchange);
+
+        if (sharded.iterations_done() != iterations) throw std::runtime_error("iterations done: " + std::to_string(sharded.iterations_done()));
+        if (!(sharded.image() == alone.image())) throw std::runtime_error("the image differs from one process's");
+        if (sharded.radii() != alone.radii()) throw std::runtime_error("the radii differ from one process's");
+        if (sharded.counts() != alone.counts()) throw std::runtime_error("the counts differ from one process's");
+        group.check(); // every rank agrees before any says so
+        std::printf("%s: image, radii and counts equal one process's (%zu photon bytes sent in %d iterations)\n",
+                    me.c_str(), photon_bytes, iterations);
+        return 0;
+    } catch (const photon::sharing_failure& e) {
+        std::fprintf(stderr, "%s stops: %s\n", me.c_str(), e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        try {
+            group.fail(1, e.what());
+        } catch (const std::exception& f) {
+            std::fprintf(stderr, "%s stops: %s\n", me.c_str(), f.what());
+        }
+        return 1;
+    }
+}
