@@ -99,6 +99,15 @@ photon_mpi_fails(none.root 3 none-root 0 "")
 photon_mpi_fails(pass.root 3 pass-root 1 "injected failure inside a photon path")
 photon_mpi_fails(pass.root.rank0 2 pass-root 0 "injected failure inside a photon path")
 photon_mpi_fails(write 3 write 0 "injected failure in the write")
+# SPPM with the batches handed out: a rank fails while the others go on drawing tickets (rank 0,
+# whose memory holds the counter, and a middle rank)
+foreach(bad 0 1)
+  add_test(NAME mpi.fails.sppm_draw.rank${bad}
+           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=3 -DPROGRAM=$<TARGET_FILE:sppm_rank_exchange>
+                   -DPHASE=draw -DBAD=${bad} "-DMESSAGE=injected failure while drawing batches"
+                   -DWORK=${work}/fails.sppm_draw.rank${bad} -P ${CMAKE_CURRENT_SOURCE_DIR}/rank_fails.cmake)
+  set_tests_properties(mpi.fails.sppm_draw.rank${bad} PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
+endforeach()
 if(PHOTON_SANITIZE) # the suppressions hide Open MPI's leaks, not ours
   photon_mpi_fails(leak_reported 2 leak 1 "")
 endif()

@@ -8,7 +8,11 @@
 // share that is not {rank, ranks}, a gather that does not return the parts in rank order, and a
 // part cut or mixed up on the way. Also checked: the exchange's share, and that a rank that finds
 // a difference fails every rank (process_group::fail), so mpirun exits non-zero.
-//   sppm_rank_exchange [THREADS]   (a rank's threads; default 1)
+//   sppm_rank_exchange [THREADS]      (a rank's threads; default 1)
+//   sppm_rank_exchange draw BAD OUT   (rank_fails.cmake's form: rank BAD throws at its 7th batch
+//                                      ticket, in the middle of an iteration's photons, while the
+//                                      others go on drawing; every rank must then stop with its
+//                                      message, exit non-zero, and never hang; OUT is never written)
 #include <photon/mpi/process_group.hpp>
 #include <photon/mpi/sppm_exchange.hpp>
 #include <photon/render/sppm.hpp>
@@ -21,7 +25,9 @@
 
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -44,6 +50,19 @@ photon::render_options shared(unsigned threads) {
     return s;
 }
 
+/// The ranks' exchange, but rank `bad` throws at its 7th ticket (`bad` past the ranks: nobody).
+struct failing_exchange : photon::mpi::sppm_rank_exchange {
+    failing_exchange(photon::mpi::sppm_rank_exchange e, bool fails) : photon::mpi::sppm_rank_exchange(std::move(e)), fails_(fails) {}
+    [[nodiscard]] std::size_t claim_batch(std::size_t batches) {
+        if (fails_ && ++draws_ == 7) throw std::runtime_error("injected failure while drawing batches");
+        return photon::mpi::sppm_rank_exchange::claim_batch(batches);
+    }
+
+private:
+    bool fails_;
+    int draws_ = 0;
+};
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -51,7 +70,10 @@ int main(int argc, char** argv) {
     photon::mpi::process_group group(mpi);
     const std::string me = "sppm_rank_exchange: rank " + std::to_string(group.rank()) + " of " + std::to_string(group.ranks());
     try {
-        const unsigned threads = argc > 1 ? unsigned(std::stoul(argv[1])) : 1u;
+        const bool draw = argc > 1 && std::string(argv[1]) == "draw";
+        if (draw && argc != 4) throw std::runtime_error("usage: sppm_rank_exchange draw BAD OUT");
+        const unsigned threads = argc > 1 && !draw ? unsigned(std::stoul(argv[1])) : 1u;
+        const unsigned bad = draw ? unsigned(std::stoul(argv[2])) : group.ranks();
         const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/cornell-glass.txt"));
         constexpr int iterations = 3;
 
@@ -60,7 +82,7 @@ int main(int argc, char** argv) {
         if (!(alone.image().mean().x > 0.0)) throw std::runtime_error("the one-process image is black: nothing to compare");
 
         photon::sppm_renderer<scene_t> sharded(scene, *scene.view(), options(), shared(threads));
-        auto exchange = photon::mpi::make_sppm_exchange(group);
+        failing_exchange exchange(photon::mpi::make_sppm_exchange(group), group.rank() == bad);
         const photon::sppm_share s = exchange.share();
         if (s.rank != group.rank() || s.ranks != group.ranks())
             throw std::runtime_error("the exchange's share is {" + std::to_string(s.rank) + ", " + std::to_string(s.ranks) + "}");
