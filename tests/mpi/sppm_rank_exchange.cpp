@@ -9,10 +9,10 @@
 // part cut or mixed up on the way. Also checked: the exchange's share, and that a rank that finds
 // a difference fails every rank (process_group::fail), so mpirun exits non-zero.
 //   sppm_rank_exchange [THREADS]      (a rank's threads; default 1)
-//   sppm_rank_exchange draw BAD OUT   (rank_fails.cmake's form: rank BAD throws at its 7th batch
-//                                      ticket, in the middle of an iteration's photons, while the
-//                                      others go on drawing; every rank must then stop with its
-//                                      message, exit non-zero, and never hang; OUT is never written)
+//   sppm_rank_exchange draw BAD OUT   (rank_fails.cmake's form: rank BAD throws at its 2nd batch
+//                                      ticket, in iteration 0 or 1, while the others go on
+//                                      drawing; every rank must then stop with its message, exit
+//                                      non-zero, and never hang; OUT is never written)
 #include <photon/mpi/process_group.hpp>
 #include <photon/mpi/sppm_exchange.hpp>
 #include <photon/render/sppm.hpp>
@@ -50,11 +50,12 @@ photon::render_options shared(unsigned threads) {
     return s;
 }
 
-/// The ranks' exchange, but rank `bad` throws at its 7th ticket (`bad` past the ranks: nobody).
+/// The ranks' exchange, but rank `bad` throws at its 2nd ticket: every rank draws at least one (its
+/// closing ticket) an iteration, so that is reached, in iteration 0 or 1 (`bad` past the ranks: nobody).
 struct failing_exchange : photon::mpi::sppm_rank_exchange {
     failing_exchange(photon::mpi::sppm_rank_exchange e, bool fails) : photon::mpi::sppm_rank_exchange(std::move(e)), fails_(fails) {}
     [[nodiscard]] std::size_t claim_batch(std::size_t batches) {
-        if (fails_ && ++draws_ == 7) throw std::runtime_error("injected failure while drawing batches");
+        if (fails_ && ++draws_ == 2) throw std::runtime_error("injected failure while drawing batches");
         return photon::mpi::sppm_rank_exchange::claim_batch(batches);
     }
 

@@ -335,8 +335,9 @@ private:
 };
 
 /// thread_exchange that also hands out the batches, from one atomic counter (an
-/// `sppm_claiming_exchange`); rank k sleeps k x 300 us before each draw, so the ranks are handed
-/// different numbers of batches, as ranks on machines of different speeds are.
+/// `sppm_claiming_exchange`); rank k sleeps k ms before each draw (a batch of 1000 photons takes
+/// ~0.5 ms here), so the ranks are handed different numbers of batches, as ranks on machines of
+/// different speeds are.
 class ticketed_thread_exchange : public thread_exchange {
 public:
     struct take {
@@ -346,7 +347,7 @@ public:
     ticketed_thread_exchange(hall& h, unsigned rank, std::atomic<std::uint64_t>& counter)
         : thread_exchange(h, rank), rank_(rank), tickets_(unsigned(h.slots.size()), take{&counter}) {}
     [[nodiscard]] std::size_t claim_batch(std::size_t batches) {
-        std::this_thread::sleep_for(std::chrono::microseconds(300 * rank_));
+        std::this_thread::sleep_for(std::chrono::milliseconds(rank_));
         return tickets_(batches);
     }
 

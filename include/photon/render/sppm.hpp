@@ -256,7 +256,8 @@ public:
     /// Sharded step 3, the batches handed out: `claim(B)` (B = the iteration's batch count) returns
     /// the next batch for this process to trace, or B when none is left; the processes' claims
     /// together must hand out every batch of [0, B) once (`take_photons` checks). It is called on
-    /// this thread only (an MPI program's funneled thread), a wave of 2 batches a thread at a time,
+    /// this thread only (an MPI program's funneled thread), a wave of 2 batches a thread at a time
+    /// (1 on one thread),
     /// and after it has returned B it is not called again this iteration: each process makes
     /// exactly one closing call an iteration (`sppm_batch_tickets` counts on it).
     template <class Claim>
@@ -267,16 +268,17 @@ public:
         const std::uint64_t key = std::uint64_t(done_) + 1;
         const std::size_t batches = batch_count();
         if (batches > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("sppm: 2^32 photon batches or more an iteration");
-        // One log a batch of the iteration, kept between iterations (cleared as traced, as
-        // photon_pass's are); a process fills only those of the batches it is handed.
-        if (shard_logs_.size() != batches) shard_logs_.resize(batches);
-        std::vector<std::uint32_t> mine, wave;
+        // The k-th batch this process is handed goes into log k: the logs (kept between
+        // iterations, cleared as traced, as photon_pass's are) hold this process's splats only.
+        std::vector<std::uint32_t> mine, slot_of; // the batches in claim order; batch b's log (when mine)
         std::vector<char> claimed(batches, 0);
-        const std::size_t wave_size = 2 * std::size_t(threads());
+        // A wave: 2 batches a thread (1 on one thread, which needs no wave to keep it busy): the
+        // last wave's batches are what another process may wait for at the round's end.
+        const std::size_t wave = threads() == 1 ? 1 : 2 * std::size_t(threads());
         timed(profile_.photons, [&] {
             for (bool more = true; more;) {
-                wave.clear();
-                while (wave.size() < wave_size) {
+                const std::size_t start = mine.size();
+                while (mine.size() - start < wave) {
                     const std::size_t b = claim(batches);
                     if (b >= batches) {
                         more = false;
@@ -284,19 +286,24 @@ public:
                     }
                     if (claimed[b]) throw std::logic_error("sppm: batch " + std::to_string(b) + " claimed twice");
                     claimed[b] = 1;
-                    wave.push_back(std::uint32_t(b));
+                    mine.push_back(std::uint32_t(b));
                 }
-                trace_batches(key, mine.size(), wave.size(), [&](std::size_t j) { return std::size_t(wave[j]); },
-                              [&](std::size_t j) -> std::vector<sppm_splat>& { return shard_logs_[wave[j]]; });
-                mine.insert(mine.end(), wave.begin(), wave.end());
-                std::sort(mine.begin(), mine.end()); // claims from a shared counter are increasing already
+                if (shard_logs_.size() < mine.size()) shard_logs_.resize(mine.size());
+                trace_batches(key, start, mine.size() - start, [&](std::size_t j) { return std::size_t(mine[start + j]); },
+                              [&](std::size_t j) -> std::vector<sppm_splat>& { return shard_logs_[start + j]; });
             }
         });
+        slot_of.assign(batches, 0);
         traced_ = 0;
-        for (const std::uint32_t b : mine)
-            traced_ += std::min(options_.photons_per_iteration, (std::size_t(b) + 1) * options_.batch_size) - std::size_t(b) * options_.batch_size;
+        for (std::size_t k = 0; k < mine.size(); ++k) {
+            slot_of[mine[k]] = std::uint32_t(k);
+            traced_ += std::min(options_.photons_per_iteration, (std::size_t(mine[k]) + 1) * options_.batch_size) -
+                       std::size_t(mine[k]) * options_.batch_size;
+        }
+        std::sort(mine.begin(), mine.end()); // the part lists them in batch order (a counter's are already)
         return encode_splats(std::span<const std::uint32_t>(mine),
-                             [&](std::uint32_t b) -> const std::vector<sppm_splat>& { return shard_logs_[b]; }, owner_bounds());
+                             [&](std::uint32_t b) -> const std::vector<sppm_splat>& { return shard_logs_[slot_of[b]]; },
+                             owner_bounds());
     }
 
     /// Sharded step 4: every share's photon bytes, in rank order: this process's section of each,
@@ -652,7 +659,7 @@ private:
     std::vector<dvec3> centres_; // this iteration's visible points' positions (0 where none)
     hash_grid grid_;
     std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
-    std::vector<std::vector<sppm_splat>> shard_logs_; // trace_photons' logs, one a batch, kept the same way
+    std::vector<std::vector<sppm_splat>> shard_logs_; // trace_photons' logs, one a batch traced, kept the same way
     sppm_profile profile_;
 };
 
