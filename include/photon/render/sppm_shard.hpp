@@ -4,7 +4,8 @@
 /// "Sharded"; rendering-notes, "Past one machine"). The transport is the caller's: MPI ranks
 /// (photon/mpi/sppm_exchange.hpp), threads in a test. Conventions:
 /// - an `sppm_exchange` knows this process's share and has one collective, `all_gather(mine)`:
-///   every process passes its bytes and gets every process's bytes back, in rank order; every
+///   every process passes its bytes and gets every process's bytes back, in rank order (as
+///   vectors, or a span of them that stays valid until the exchange's next call); every
 ///   process calls it the same number of times in the same order (a failure is the exchange's to
 ///   propagate: it throws on every process, never hangs one);
 /// - an exchange may also hand out the photon batches, `claim_batch(B)` (an
@@ -37,7 +38,7 @@ namespace photon {
 template <class E>
 concept sppm_exchange = requires(E& e, const E& ce, std::span<const std::byte> mine) {
     { ce.share() } -> std::same_as<sppm_share>;
-    { e.all_gather(mine) } -> std::same_as<std::vector<std::vector<std::byte>>>;
+    { e.all_gather(mine) } -> std::convertible_to<std::span<const std::vector<std::byte>>>;
 };
 
 /// An exchange that also hands out each iteration's photon batches (see the file comment):
@@ -84,7 +85,9 @@ private:
 /// An `sppm_exchange` over a concatenating all-gather `gather(mine, all, sizes)` (all: every
 /// process's bytes concatenated in rank order; sizes: each one's count), the shape of
 /// `batch_sharing::all_gather`, `mpi::process_group::all_gather` and the example programs'
-/// cluster. It counts the bytes this process sent.
+/// cluster. Its buffers are kept from one call to the next: a round allocates nothing once the
+/// first rounds have grown them (fresh megabyte-sized parts each round cost ~1.7 ms a round in page
+/// faults on this machine, more than the all-gather itself; docs/performance.md).
 template <class Gather>
 class concatenating_exchange {
 public:
@@ -94,17 +97,17 @@ public:
     /// This process's place.
     [[nodiscard]] sppm_share share() const noexcept { return share_; }
 
-    /// Collective: every process's bytes, in rank order.
-    [[nodiscard]] std::vector<std::vector<std::byte>> all_gather(std::span<const std::byte> mine) {
+    /// Collective: every process's bytes, in rank order (valid until the next call).
+    [[nodiscard]] std::span<const std::vector<std::byte>> all_gather(std::span<const std::byte> mine) {
         gather_(mine, all_, sizes_);
-        std::vector<std::vector<std::byte>> parts(sizes_.size());
+        parts_.resize(sizes_.size());
         std::size_t at = 0;
         for (std::size_t r = 0; r < sizes_.size(); ++r) {
             if (sizes_[r] > all_.size() - at) throw std::runtime_error("sppm: the gathered sizes exceed the bytes");
-            parts[r].assign(all_.begin() + std::ptrdiff_t(at), all_.begin() + std::ptrdiff_t(at + sizes_[r]));
+            parts_[r].assign(all_.begin() + std::ptrdiff_t(at), all_.begin() + std::ptrdiff_t(at + sizes_[r]));
             at += sizes_[r];
         }
-        return parts;
+        return parts_;
     }
 
 private:
@@ -112,6 +115,7 @@ private:
     Gather gather_;
     std::vector<std::byte> all_;
     std::vector<std::size_t> sizes_;
+    std::vector<std::vector<std::byte>> parts_;
 };
 
 /// A `concatenating_exchange` that also hands out the photon batches, by `sppm_batch_tickets` over
