@@ -130,14 +130,22 @@ inline constexpr std::size_t state_wire_bytes = 8 * sizeof(double);
 
 /// One batch's splats, as a photon part's section holds them for its owner.
 struct sppm_batch_splats {
-    std::uint32_t batch = 0;         ///< the batch's index in its iteration
+    std::uint32_t batch = 0;            ///< the batch's index in its iteration
     std::span<const sppm_splat> splats; ///< into the decoded part's `splats`
 };
 
-/// What an owner reads of a photon part: its section, batch by batch.
+/// What an owner reads of a photon part: its section, batch by batch. Move-only: the batches'
+/// spans point into `splats`, whose buffer a move keeps and a copy would not.
 struct sppm_decoded_part {
     std::vector<sppm_batch_splats> batches; ///< in increasing batch order
     std::vector<sppm_splat> splats;         ///< the owner's splats of every batch, in order
+
+    sppm_decoded_part() = default;
+    sppm_decoded_part(const sppm_decoded_part&) = delete;
+    sppm_decoded_part& operator=(const sppm_decoded_part&) = delete;
+    sppm_decoded_part(sppm_decoded_part&&) noexcept = default;
+    sppm_decoded_part& operator=(sppm_decoded_part&&) noexcept = default;
+    ~sppm_decoded_part() = default;
 };
 
 /// The photon part of the splat logs of batches `batches` (strictly increasing; `log_of(b)`: batch
