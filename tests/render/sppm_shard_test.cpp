@@ -252,10 +252,10 @@ TEST_CASE("sppm sharded: batches handed out in any split and order give the one-
         const auto list = [](std::vector<std::size_t> l) {
             return [l, next = std::size_t(0)](std::size_t n) mutable { return next < l.size() ? l[next++] : n; };
         };
-        std::vector<bytes> photons{a.trace_photons({0, 2}, list({0, 1, 2, 3, 4})),
-                                   b.trace_photons({1, 2}, list(twice ? std::vector<std::size_t>{3, 5, 6, 7, 8, 9}
-                                                                     : std::vector<std::size_t>{5, 6, 7, 8, 9}))};
-        if (!twice) photons[0] = a.trace_photons({0, 2}, list({0, 1, 2, 4}));
+        // twice: a takes 0-4 and b 3, 5-9; to no rank: a takes 0-2 and 4, b 5-9.
+        const std::vector<std::size_t> to_a = twice ? std::vector<std::size_t>{0, 1, 2, 3, 4} : std::vector<std::size_t>{0, 1, 2, 4};
+        const std::vector<std::size_t> to_b = twice ? std::vector<std::size_t>{3, 5, 6, 7, 8, 9} : std::vector<std::size_t>{5, 6, 7, 8, 9};
+        std::vector<bytes> photons{a.trace_photons({0, 2}, list(to_a)), b.trace_photons({1, 2}, list(to_b))};
         CHECK_THROWS_WITH(a.take_photons(photons), Catch::Contains(twice ? "both hold batch 3" : "do not hold batch 3"));
     }
     // A claim that hands a batch to the same rank twice is refused as it is made.
