@@ -1,9 +1,10 @@
 // The hash grid (render/hash_grid.hpp) against brute force: for every query point x, each item i
 // with |x - c_i| < r_i (a valid item) is among x's candidates exactly once, and the candidates are
-// in strictly increasing index order (the order SPPM's splats are made in). Cases: uniform and
-// clustered items with mixed radii, invalid items (radius 0, negative, NaN; a non-finite centre),
-// few items in a wide box (a small table: many cells share a bucket, so the per-item deduplication
-// is exercised), queries on and just inside the items' spheres and far outside the items' bounds;
+// in strictly increasing index order (the order SPPM's splats are made in), and `covering` visits
+// exactly the covering items, in that order. Cases: uniform and clustered items with mixed radii,
+// invalid items (radius 0, negative, NaN; a non-finite centre), few items in a wide box (a small
+// table: many cells share a bucket, so the per-item deduplication is exercised), queries on and
+// just inside the items' spheres and far outside the items' bounds;
 // the same lists on 1, 2, 3 threads; a rebuild into a used grid gives a fresh grid's lists. The
 // oracle is exact (the same floating-point distance test SPPM makes), so nothing here is statistical;
 // the points come from fixed pcg32 seeds (INFO'd).
@@ -79,7 +80,8 @@ bool covers(const items& it, std::size_t i, const dvec3& x) {
     return glm::dot(d, d) < r * r; // sppm_events' test
 }
 
-// Every covering item once among x's candidates, the candidates strictly increasing and in range.
+// Every covering item once among x's candidates, the candidates strictly increasing and in range;
+// and covering(x) visits exactly the covering items, in increasing order.
 void check_queries(const hash_grid& grid, const items& it, const std::vector<dvec3>& queries) {
     std::size_t found = 0;
     for (std::size_t k = 0; k < queries.size(); ++k) {
@@ -89,11 +91,15 @@ void check_queries(const hash_grid& grid, const items& it, const std::vector<dve
             REQUIRE(c[j] < it.centres.size());
             if (j > 0) REQUIRE(c[j - 1] < c[j]); // increasing, hence no item twice
         }
-        std::size_t in = 0, covering = 0;
+        std::vector<std::uint32_t> covering, visited; // by brute force; by the grid's own test
+        for (std::size_t i = 0; i < it.centres.size(); ++i)
+            if (covers(it, i, queries[k])) covering.push_back(std::uint32_t(i));
+        std::size_t in = 0;
         for (const std::uint32_t i : c) in += covers(it, i, queries[k]) ? 1 : 0;
-        for (std::size_t i = 0; i < it.centres.size(); ++i) covering += covers(it, i, queries[k]) ? 1 : 0;
-        REQUIRE(in == covering); // each covering item is a candidate (once: no repeats above)
-        found += covering;
+        REQUIRE(in == covering.size()); // each covering item is a candidate (once: no repeats above)
+        grid.covering(queries[k], [&](std::uint32_t i) { visited.push_back(i); });
+        REQUIRE(visited == covering);
+        found += covering.size();
     }
     CHECK(found >= queries.size() / 200); // not vacuous: at least the near queries meet their items
 }

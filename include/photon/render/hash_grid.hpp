@@ -15,7 +15,13 @@
 ///   the photon pass's processor time (docs/performance.md, "SPPM on threads");
 /// - the buckets are compressed rows (offsets into one array of item indices), built on threads
 ///   by a two-pass counting sort (per-range counts, a prefix sum, a scatter) into arrays that a
-///   rebuild (`build`, once an SPPM iteration) reuses without allocating.
+///   rebuild (`build`, once an SPPM iteration) reuses without allocating;
+/// - `covering(x, visit)` makes the exact test itself, on the grid's own copy of each item's
+///   centre and squared radius (32 bytes an item, built in the bounds pass), so that a query reads
+///   its candidates' balls from one dense array instead of from the caller's records; with the
+///   visible points' splat data in a line of their own (sppm_events.hpp, `splat_point`), SPPM's
+///   photon stage took 7 % less time on one thread and its 2-thread run no more processor time
+///   than its 1-thread run (docs/performance.md, "The splat's reads").
 #include <photon/core/parallel.hpp>
 #include <photon/math/vec.hpp>
 
@@ -101,6 +107,18 @@ public:
         });
     }
 
+    /// Calls visit(i) for each item i that covers x, |x - c_i| < r_i, in increasing index order
+    /// (none when x is not finite). The test is dot(c_i - x, c_i - x) < r_i r_i in double, exactly
+    /// what a caller testing `candidates(x)` itself would compute.
+    template <class Visit>
+    void covering(const dvec3& x, Visit&& visit) const {
+        for (const std::uint32_t i : candidates(x)) {
+            const ball& b = balls_[i];
+            const dvec3 d = b.centre - x;
+            if (glm::dot(d, d) < b.r2) visit(i);
+        }
+    }
+
     /// The items that may cover x (a superset, in increasing index order); empty when x is not finite.
     [[nodiscard]] std::span<const std::uint32_t> candidates(const dvec3& x) const noexcept {
         if (offsets_.empty() || !is_finite(x)) return {};
@@ -121,9 +139,11 @@ private:
             bool any = false;
         };
         std::vector<box> boxes(parts);
+        balls_.resize(n);
         each_part(parts, [&](std::size_t t) {
             box b; // local, written back once: neighbouring boxes share a cache line
             for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
+                balls_[i] = {centres[i], radii[i] * radii[i]}; // an invalid item is in no bucket: never read
                 if (!valid(centres[i], radii[i])) continue;
                 b.largest = std::max(b.largest, radii[i]);
                 if (!b.any) b.lo = b.hi = centres[i];
@@ -231,6 +251,11 @@ private:
     unsigned bits_ = 0; // 2^bits_ buckets
     std::vector<std::uint32_t> offsets_; // bucket b lists items_[offsets_[b], offsets_[b + 1])
     std::vector<std::uint32_t> items_;
+    struct ball {
+        dvec3 centre;
+        double r2; // the radius squared
+    };
+    std::vector<ball> balls_; // item i's, for covering()
     // The build's scratch, kept for the next build:
     struct entry {
         std::uint32_t bucket, item;

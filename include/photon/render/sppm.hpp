@@ -153,6 +153,7 @@ public:
         points_.assign(n, visible_point{});
         radii_.assign(n, 0.0);
         centres_.assign(n, dvec3(0.0));
+        splat_points_.assign(n, splat_point{});
     }
 
     /// Runs one more iteration.
@@ -467,6 +468,7 @@ private:
             for (std::size_t p = begin; p < end; ++p) {
                 radii_[p] = points_[p].mat ? radius_[p] : 0.0;
                 centres_[p] = points_[p].mat ? points_[p].position : dvec3(0.0);
+                splat_points_[p] = {points_[p].normal, points_[p].wo, points_[p].mat};
             }
         });
         grid_.build(centres_, radii_, shared_.threads);
@@ -533,7 +535,7 @@ private:
         const std::vector<std::size_t> shares = lights.empty() ? std::vector<std::size_t>{} : physical_flux{}.shares(lights, total);
         std::vector<std::size_t> first(lights.size() + 1, 0); // photon g is light k's g - first[k]
         for (std::size_t k = 0; k < lights.size(); ++k) first[k + 1] = first[k] + shares[k];
-        const sppm_events<Bsdf> policy{bsdf_, &grid_, &points_, &radii_};
+        const sppm_events<Bsdf> policy{bsdf_, &grid_, &splat_points_};
         const std::size_t size = options_.batch_size, batches = batch_count();
         std::atomic<std::size_t> traced{0};
         std::mutex progress_mutex;
@@ -657,6 +659,7 @@ private:
     std::vector<visible_point> points_;
     std::vector<double> radii_;  // this iteration's: radius_ where a visible point is, else 0
     std::vector<dvec3> centres_; // this iteration's visible points' positions (0 where none)
+    std::vector<splat_point> splat_points_; // what the photons' splats read of the visible points
     hash_grid grid_;
     std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
     std::vector<std::vector<sppm_splat>> shard_logs_; // trace_photons' logs, one a batch traced, kept the same way

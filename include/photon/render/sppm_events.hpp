@@ -36,6 +36,14 @@ struct visible_point {
     const material* mat = nullptr; ///< its material; nullptr: the pixel has no visible point
 };
 
+/// What a photon's splat reads of a visible point: one cache line (the grid tests the distance on
+/// its own copy of the position and radius).
+struct alignas(64) splat_point {
+    dvec3 normal{0.0};             ///< the visible point's unit normal (unflipped)
+    dvec3 wo{0.0};                 ///< unit, toward the viewer
+    const material* mat = nullptr; ///< its material; nullptr: no visible point
+};
+
 /// One photon's contribution to one pixel: f Phi (without the pixel's beta) and a count of 1.
 struct sppm_splat {
     std::uint32_t pixel = 0; ///< row-major pixel index
@@ -89,9 +97,8 @@ private:
 template <bsdf_policy Bsdf>
 struct sppm_events {
     Bsdf bsdf{};
-    const hash_grid* grid = nullptr;                     ///< over the visible points
-    const std::vector<visible_point>* points = nullptr;  ///< one a pixel
-    const std::vector<double>* radii = nullptr;          ///< each pixel's current radius
+    const hash_grid* grid = nullptr;                  ///< over the visible points, with their current radii
+    const std::vector<splat_point>* points = nullptr; ///< one a pixel
 
     /// The event: splat (bounce >= 1, diffuse lobe), then scatter by the BSDF or stop.
     template <class Hit, uniform_random_source Rng, record_sink<sppm_splat> Sink>
@@ -101,15 +108,12 @@ struct sppm_events {
         const dvec3 x(e.hit.point);
         if (!is_finite(x) || !is_finite(e.photon.power())) return event_step::stop(path_end::non_finite);
         if (e.path.bounce >= 1 && bsdf.has_diffuse(e.material)) {
-            for (const std::uint32_t i : grid->candidates(x)) {
-                const visible_point& vp = (*points)[i];
-                const double r = (*radii)[i];
-                const dvec3 d = vp.position - x;
-                if (!(glm::dot(d, d) < r * r)) continue;
+            grid->covering(x, [&](std::uint32_t i) {
+                const splat_point& vp = (*points)[i];
                 const dvec3 f = bsdf.f(*vp.mat, vp.wo, -u, vp.normal);
-                if (!(mean(f) > 0.0)) continue; // the photon arrived on the other side
+                if (!(mean(f) > 0.0)) return; // the photon arrived on the other side
                 out.push_back(sppm_splat{i, f * dvec3(e.photon.power())});
-            }
+            });
         }
         const double u_lobe = rng.uniform();
         const glm::dvec2 u_dir{rng.uniform(), rng.uniform()};
