@@ -20,8 +20,8 @@
 ///   centre and squared radius (32 bytes an item, built in the bounds pass), so that a query reads
 ///   its candidates' balls from one dense array instead of from the caller's records; with the
 ///   visible points' splat data in a line of their own (sppm_events.hpp, `splat_point`), SPPM's
-///   photon stage took 7 % less time on one thread and its 2-thread run no more processor time
-///   than its 1-thread run (docs/performance.md, "The splat's reads").
+///   photon stage took 7 % less time on one thread, and its 2-thread run less extra processor
+///   time (docs/performance.md, "The splat's reads").
 #include <photon/core/parallel.hpp>
 #include <photon/math/vec.hpp>
 
