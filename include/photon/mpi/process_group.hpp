@@ -1,10 +1,11 @@
 #pragma once
 /// \file
 /// `photon::mpi::process_group`: what a program run under mpirun needs, on top of the environment:
-/// the photon passes' `batch_exchange`, a ticket counter, checks, failure, an allgather of bytes and a film whose
-/// rows are shared among the ranks. Every method is a collective (every rank calls it, in the
-/// same order) built of status rounds (collective.hpp), so a rank that fails at any point makes
-/// every rank throw `sharing_failure` with its message at the next collective, and never hangs.
+/// the photon passes' `batch_exchange`, a ticket counter, checks, failure, an allgather of bytes
+/// and a film whose rows are shared among the ranks. Every method is a collective (every rank
+/// calls it, in the same order) built of status rounds (collective.hpp), so a rank that fails at
+/// any point makes every rank throw `sharing_failure` with its message at the next collective, and
+/// never hangs.
 /// Row shares: rank r of R renders rows [H r / R, H (r + 1) / R) (row 0 on top), gathered at the
 /// root in row order.
 #include <photon/mpi/batch_exchange.hpp>

@@ -329,8 +329,8 @@ public:
                     seen[b.batch] = 1;
                     logs[b.batch] = b.splats;
                 }
-            if (std::find(seen.begin(), seen.end(), char(0)) != seen.end())
-                throw std::runtime_error("sppm: the photon parts do not hold batch " + std::to_string(std::find(seen.begin(), seen.end(), char(0)) - seen.begin()));
+            if (const auto missing = std::find(seen.begin(), seen.end(), char(0)); missing != seen.end())
+                throw std::runtime_error("sppm: the photon parts do not hold batch " + std::to_string(missing - seen.begin()));
             merge(logs);
         });
         timed(profile_.update, [&] { update(); });
