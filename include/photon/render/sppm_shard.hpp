@@ -19,6 +19,7 @@
 ///   pixel's one-process state;
 /// - `any_stops` is one round of a byte a process: so that all stop after the same iteration
 ///   (Ctrl-C reaches the ranks of an mpirun at different moments).
+#include <photon/core/ticket_rounds.hpp>
 #include <photon/render/sppm.hpp>
 #include <photon/render/sppm_wire.hpp>
 
@@ -49,37 +50,26 @@ concept sppm_claiming_exchange = sppm_exchange<E> && requires(E& e, std::size_t 
 };
 
 /// The batches of every iteration handed out from one counter the processes share (an MPI
-/// window's, an atomic in a test), never reset: `take()` returns its value and adds 1, each value
-/// to one process once. Iteration i's B batches are the tickets [base, base + B). A process that
-/// draws a ticket past them is done for the iteration (`sppm_renderer::trace_photons(share, claim)`
-/// makes no call after it), so each of the R processes draws exactly one such closing ticket an
-/// iteration, and the next iteration's base is base + B + R: every process works it out alone,
-/// with no round to reset the counter. The tickets of two iterations never mix: a process claims
-/// for iteration i + 1 only after the photon round of iteration i, which no process passes before
-/// every process has drawn its closing ticket. A ticket outside [base, base + B + R) means some
-/// process broke that rule: `std::logic_error`.
+/// window's, an atomic in a test): `ticket_rounds` (core/ticket_rounds.hpp) with an iteration a
+/// round, its B batches the items and `take()` the draw. A process that draws a ticket past the
+/// batches is done for the iteration (`sppm_renderer::trace_photons(share, claim)` makes no call
+/// after it), and no process claims for iteration i + 1 before the photon round of iteration i,
+/// which no process passes before every process has drawn its closing ticket; so each iteration's
+/// base is the last one's + B + R, and a ticket outside it is a `std::logic_error`.
 template <class Take>
 class sppm_batch_tickets {
 public:
     /// Tickets shared by `processes` processes, drawn with `take`.
-    sppm_batch_tickets(unsigned processes, Take take) : processes_(processes == 0 ? 1 : processes), take_(std::move(take)) {}
+    sppm_batch_tickets(unsigned processes, Take take)
+        : rounds_(processes, "sppm: batch", "iteration"), take_(std::move(take)) {}
 
     /// The next batch of this iteration's `batches` for this process, or `batches` when none is
     /// left (this process's closing ticket: it draws no more this iteration).
-    [[nodiscard]] std::size_t operator()(std::size_t batches) {
-        const std::uint64_t t = take_();
-        if (t < base_ || t - base_ >= std::uint64_t(batches) + processes_)
-            throw std::logic_error("sppm: batch ticket " + std::to_string(t) + " outside this iteration's [" + std::to_string(base_) +
-                                   ", " + std::to_string(base_ + batches + processes_) + ")");
-        if (t - base_ < batches) return std::size_t(t - base_);
-        base_ += std::uint64_t(batches) + processes_;
-        return batches;
-    }
+    [[nodiscard]] std::size_t operator()(std::size_t batches) { return rounds_.item(take_(), batches); }
 
 private:
-    std::uint64_t processes_;
+    ticket_rounds rounds_;
     Take take_;
-    std::uint64_t base_ = 0;
 };
 
 /// An `sppm_exchange` over a concatenating all-gather `gather(mine, all, sizes)` (all: every
