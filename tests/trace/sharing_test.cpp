@@ -15,10 +15,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 using photon::dvec3;
@@ -31,6 +34,7 @@ using photon::test::airball_two_lights;
 using photon::test::never_records;
 using photon::test::rare_records;
 using photon::test::record_every_hit;
+using photon::test::tickets;
 
 /// Throws at the first event of every path when `fail` is set (the failing process).
 struct throws_when {
@@ -140,13 +144,16 @@ TEMPLATE_TEST_CASE("a pass shared by 1, 2, 3 processes is the one-process pass, 
                 }
                 for (const unsigned ranks : {1u, 2u, 3u}) {
                     // Records to every process, and to process 0 only (photon-shoot's sharing: the
-                    // others take the same counts from the outcomes alone and hand over no records).
-                    for (const bool at_root : {false, true}) {
+                    // others take the same counts from the outcomes alone and hand over no records);
+                    // chunks by the speed split, and claimed from a shared counter.
+                    for (const auto& [at_root, mode] : {std::pair{false, tickets::none}, std::pair{true, tickets::none},
+                                                       std::pair{false, tickets::shared}, std::pair{true, tickets::shared}}) {
                         for (const unsigned threads : {1u, 2u}) {
                             INFO("lights " << s.lights().size() << ", policy " << int(w) << ", batch " << batch << ", "
                                            << ranks << " ranks x " << threads << " threads, records "
-                                           << (at_root ? "at rank 0" : "everywhere") << ", seed 5");
-                            photon::test::memory_group group(ranks, threads);
+                                           << (at_root ? "at rank 0" : "everywhere") << ", chunks "
+                                           << (mode == tickets::shared ? "claimed" : "split") << ", seed 5");
+                            photon::test::memory_group group(ranks, threads, mode);
                             for (unsigned r = 0; r < ranks; ++r) group.at(r).keep_records_at_root(at_root);
                             std::vector<pass> got(ranks);
                             const auto errors = group.run([&](unsigned r) {
@@ -204,10 +211,11 @@ TEST_CASE("Jensen's maps shared by 2 and 3 processes are one process's deposits"
 
 TEST_CASE("a process that throws makes every process throw its message", "[emission][sharing]") {
     const scene_t& s = airball();
+    for (const tickets mode : {tickets::none, tickets::shared})
     for (const unsigned ranks : {2u, 3u}) {
         for (unsigned bad = 0; bad < ranks; ++bad) {
-            INFO(ranks << " ranks, rank " << bad << " throws");
-            photon::test::memory_group group(ranks, 1);
+            INFO(ranks << " ranks, rank " << bad << " throws, chunks " << (mode == tickets::shared ? "claimed" : "split"));
+            photon::test::memory_group group(ranks, 1, mode);
             const auto errors = group.run([&](unsigned r) {
                 photon::photon_tracer<scene_t> tracer(
                     s, {.threads = 1, .streams = photon::stream_mode::keyed, .sharing = &group.at(r)});
@@ -227,6 +235,88 @@ TEST_CASE("a process that throws makes every process throw its message", "[emiss
                     CHECK_THAT(e.what(), Catch::Contains("injected failure on this rank"));
                 } catch (...) {
                     FAIL("rank " << r << " did not throw photon::sharing_failure");
+                }
+            }
+        }
+    }
+}
+
+namespace {
+
+/// The rule `Rule`, slowed down by a sleep at every event when `slow` (a process on a busy core).
+template <class Rule>
+struct slow_when {
+    Rule rule;
+    bool slow;
+    template <class Hit, class Rng, class Sink>
+    photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
+        if (slow) std::this_thread::sleep_for(std::chrono::microseconds(20));
+        return rule.at_event(e, rng, out);
+    }
+};
+
+} // namespace
+
+// Chunks claimed as the processes come free: a process that is slow (rank 1 sleeps at every event,
+// so a chunk takes it ~500 times as long as rank 0) claims fewer chunks, and the pass is still
+// the one-process pass bit for bit. Rejects a hand-out that ignores speed (a fixed split would
+// give rank 1 half the chunks: draws equal within one a batch) and a merge that depends on who
+// traced what.
+TEST_CASE("chunks handed out as processes come free: a slow process traces fewer, the same bits", "[emission][sharing]") {
+    const scene_t& s = airball();
+    using tracer_t = photon::photon_tracer<scene_t, photon::spec_bundle>;
+    const auto shoot = [&](photon::batch_sharing* sharing, bool slow) {
+        tracer_t tracer(s, {.seed = 3, .threads = 1, .streams = photon::stream_mode::keyed, .batch = 16384, .sharing = sharing});
+        pass out;
+        out.stats = tracer.template trace_pass<photon::photon_t>(
+            photon::photon_kind::global, 3000, slow_when<decltype(tracer.global_policy())>{tracer.global_policy(), slow},
+            [&](std::size_t, std::vector<photon::photon_t>& r, std::uint64_t emitted) {
+                out.records.insert(out.records.end(), r.begin(), r.end());
+                out.emitted.push_back(emitted);
+            });
+        return out;
+    };
+    const pass alone = shoot(nullptr, false);
+    REQUIRE(alone.stats.stored == 3000);
+    REQUIRE(alone.stats.emitted <= 16384); // one batch of 32 chunks
+    photon::test::memory_group group(2, 1, tickets::shared);
+    std::vector<pass> got(2);
+    const auto errors = group.run([&](unsigned r) { got[r] = shoot(&group.at(r), r == 1); });
+    for (unsigned r = 0; r < 2; ++r) {
+        INFO("rank " << r << ", seed 3");
+        REQUIRE_FALSE(errors[r]);
+        CHECK(same_records(got[r].records, alone.records));
+        CHECK(got[r].emitted == alone.emitted);
+        check_same_stats(got[r].stats, alone.stats);
+    }
+    // Each chunk's ticket went to one process, and each process drew one closing ticket.
+    CHECK(group.draws(0) + group.draws(1) == group.counter());
+    CHECK(group.counter() == 32 + 2);
+    CHECK(group.draws(0) > 4 * group.draws(1));
+}
+
+// The merge refuses a hand-out that breaks the rule: with every process drawing from a counter
+// of its own, every process claims every chunk (a chunk traced twice); with a counter that skips
+// a ticket, one chunk is traced by nobody. Every process throws the same message.
+TEST_CASE("a chunk traced by two processes, or by none, is refused on every process", "[emission][sharing]") {
+    const scene_t& s = airball();
+    for (const auto& [mode, message] : {std::pair{tickets::each_own, "traced by processes 0 and 1"},
+                                        std::pair{tickets::skip_one, "chunk 2 of a batch was traced by no process"}}) {
+        for (const unsigned ranks : {2u, 3u}) {
+            INFO(ranks << " ranks, expecting '" << message << "'");
+            photon::test::memory_group group(ranks, 1, mode);
+            const auto errors = group.run([&](unsigned r) {
+                photon::photon_tracer<scene_t> tracer(
+                    s, {.threads = 1, .streams = photon::stream_mode::keyed, .batch = 4096, .sharing = &group.at(r)});
+                (void)tracer.shoot_global(1000);
+            });
+            for (unsigned r = 0; r < ranks; ++r) {
+                INFO("rank " << r);
+                REQUIRE(errors[r]);
+                try {
+                    std::rethrow_exception(errors[r]);
+                } catch (const std::exception& e) {
+                    CHECK_THAT(e.what(), Catch::Contains(message));
                 }
             }
         }

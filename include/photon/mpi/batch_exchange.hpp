@@ -1,12 +1,15 @@
 #pragma once
 /// \file
-/// `photon::mpi::batch_exchange`: the `batch_sharing` of MPI ranks (trace/batch_sharing.hpp): each
+/// `photon::mpi::batch_exchange`: the `batch_sharing` of MPI ranks (trace/batch_sharing.hpp). The
+/// ranks claim each batch's chunks as they come free, by tickets from a `shared_counter` at rank 0
+/// (a draw is ~0.4 us here, a chunk of 512 photons ~50-100 us of tracing); then each
 /// batch's bytes go to every rank (allgather: every rank then has every record, so every rank can
 /// build the same photon maps), or, with `keep_records_at_root(true)` (photon-shoot, which writes
 /// from rank 0), the outcomes to every rank and the records to rank 0 only (a gather). It counts the bytes
 /// it sent, the batches and the time spent in the exchanges, for the scaling figures.
 #include <photon/mpi/collective.hpp>
 #include <photon/mpi/environment.hpp>
+#include <photon/mpi/shared_counter.hpp>
 #include <photon/trace/batch_sharing.hpp>
 
 #include <mpi.h>
@@ -16,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -45,11 +49,24 @@ public:
             sum += t;
         }
         workers_ = static_cast<unsigned>(std::min<std::uint64_t>(sum, 1u << 20));
+        counter_ = std::make_unique<shared_counter>(comm); // a collective too, after the round
     }
 
     [[nodiscard]] unsigned rank() const noexcept override { return rank_; }
     [[nodiscard]] unsigned ranks() const noexcept override { return ranks_; }
     [[nodiscard]] unsigned workers() const noexcept override { return workers_; }
+    [[nodiscard]] bool hands_out_chunks() const noexcept override { return hand_out_; }
+    /// Whether the ranks claim chunks as they come free (true, the default) or trace the speed
+    /// split (false: for comparison, as mpi-bench measures them); set alike on every rank,
+    /// between passes.
+    void hand_out_chunks(bool on) noexcept { hand_out_ = on; }
+    [[nodiscard]] std::uint64_t take_ticket() override {
+        const auto start = std::chrono::steady_clock::now();
+        const std::uint64_t t = counter_->take();
+        drawing_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        ++draws_;
+        return t;
+    }
 
     void all_gather(std::span<const std::byte> mine, std::string_view failure, std::vector<std::byte>& all,
                     std::vector<std::size_t>& sizes) override {
@@ -75,12 +92,18 @@ public:
     [[nodiscard]] std::uint64_t rounds() const noexcept { return rounds_; }
     /// Wall-clock seconds spent in the exchanges so far (waiting for the other ranks included).
     [[nodiscard]] double seconds_in_exchange() const noexcept { return waited_; }
+    /// Tickets drawn so far, and the wall-clock seconds spent drawing them.
+    [[nodiscard]] std::uint64_t draws() const noexcept { return draws_; }
+    [[nodiscard]] double seconds_drawing() const noexcept { return drawing_; }
 
 private:
     MPI_Comm comm_;
     unsigned rank_ = 0, ranks_ = 1, workers_ = 1;
     std::uint64_t sent_ = 0, rounds_ = 0;
-    double waited_ = 0;
+    bool hand_out_ = true;
+    double waited_ = 0, drawing_ = 0;
+    std::uint64_t draws_ = 0;
+    std::unique_ptr<shared_counter> counter_; // freed (a collective) with the exchange, on every rank
 };
 
 } // namespace photon::mpi

@@ -3,8 +3,9 @@
 /// `photon::mpi::shared_counter`: one 64-bit counter in rank 0's memory that every rank draws
 /// from, `take()` returning its value and adding 1 (MPI_Fetch_and_op on a window, in a passive
 /// epoch opened once: no rank waits for another to draw). Each value goes to one rank, once: the
-/// tickets by which SPPM's photon batches are handed out as ranks come free
-/// (render/sppm_shard.hpp, `sppm_batch_tickets`). Conventions of photon/mpi/: made and freed by
+/// tickets by which SPPM's photon batches (render/sppm_shard.hpp, `sppm_batch_tickets`) and a
+/// shared photon pass's chunks (batch_exchange.hpp) are handed out as ranks come free
+/// (core/ticket_rounds.hpp). Conventions of photon/mpi/: made and freed by
 /// every rank at the same point (both are collectives; the process group makes it after a status
 /// round, so a rank that failed before stops every rank there instead); drawn from the funneled
 /// thread only. On one machine Open MPI's shared-memory window (osc sm) serves a draw without rank

@@ -5,14 +5,22 @@
 /// which process it is, how many there are, and for one collective, `all_gather`.
 ///
 /// Contract (every process of the group, in the same order):
-/// - `emit_photons` cuts each keyed batch into its chunks of consecutive indices; process r of R
-///   traces only a contiguous range of them, in rank order (the union is the batch, in index
-///   order): [C r / R, C (r + 1) / R) of a batch of C chunks for the first batch of a light, then
-///   ranges in proportion to each process's speed in the last batch, which each sends with its
-///   outcomes (shared_batch.hpp, `split_batch`: every process computes the same ranges);
-/// - it then calls `all_gather` once a batch with its chunks' outcomes and records as bytes, and
-///   gets every process's bytes back in rank order; so every process runs the same take loop over
-///   the same outcomes, reaches the same stop and has the same records and `pass_stats`;
+/// - `emit_photons` cuts each keyed batch into its chunks of consecutive indices, and each chunk
+///   is traced by one process:
+///   - in a group that `hands_out_chunks()` (MPI ranks), each process claims chunks one after
+///     another as it comes free, by tickets from a counter the processes share (`take_ticket`,
+///     `claim_chunk`; core/ticket_rounds.hpp, a batch a round), so a process slowed down by
+///     anything (its core, the serial work of its last take) traces fewer and nobody waits long
+///     for it at the batch's collective;
+///   - otherwise process r of R traces a contiguous range of the batch's C chunks, in rank order:
+///     [C r / R, C (r + 1) / R) for the first batch of a light, then ranges in proportion to each
+///     process's speed in the last batch, which each sends with its outcomes (shared_batch.hpp,
+///     `split_batch`: every process computes the same ranges);
+/// - it then calls `all_gather` once a batch with the list of its chunks and their outcomes and
+///   records as bytes, and gets every process's bytes back in rank order; every process puts each
+///   chunk back in its place (refusing a chunk that two processes or none traced), so every
+///   process runs the same take loop over the same outcomes in index order, reaches the same stop
+///   and has the same records and `pass_stats`, whoever traced which chunk;
 /// - a process whose tracing threw passes a non-empty `failure` instead: `all_gather` then throws
 ///   `sharing_failure` on every process, the failed one too (it has told the others: it must not
 ///   report its failure again in another collective);
@@ -24,9 +32,13 @@
 ///   processes 1.. to process 0 alone: every process still reaches the same stop with the same
 ///   `pass_stats`, process 0 has every record, and the others' passes hand over no records (they
 ///   neither receive, copy nor keep the records they would not use).
+#include <photon/core/ticket_rounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -73,8 +85,26 @@ public:
     /// Sets it (on every process alike, between passes).
     void keep_records_at_root(bool on) noexcept { root_only_ = on; }
 
+    /// Whether the processes claim each batch's chunks as they come free (`claim_chunk`) rather
+    /// than trace the speed split (see the file comment); the same on every process. False by
+    /// default.
+    [[nodiscard]] virtual bool hands_out_chunks() const noexcept { return false; }
+    /// The counter every process of the group draws from: its value, which this call adds 1 to
+    /// (atomically with every other process's draw). Only called when `hands_out_chunks()`.
+    [[nodiscard]] virtual std::uint64_t take_ticket() {
+        throw std::logic_error("photon::batch_sharing: this group hands out no chunks");
+    }
+    /// The next chunk of this batch's `chunks` for this process, or `chunks` when none is left
+    /// (its closing ticket: it claims no more in this batch). Every process calls it until it gets
+    /// `chunks`, in every batch (core/ticket_rounds.hpp).
+    [[nodiscard]] std::size_t claim_chunk(std::size_t chunks) {
+        if (!chunk_rounds_) chunk_rounds_.emplace(ranks(), "photon::emit_photons: chunk", "batch");
+        return chunk_rounds_->item(take_ticket(), chunks);
+    }
+
 private:
     bool root_only_ = false;
+    std::optional<ticket_rounds> chunk_rounds_;
 };
 
 /// The first chunk of process `rank` when `chunks` chunks are shared by `ranks` processes

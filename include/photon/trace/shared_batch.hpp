@@ -1,11 +1,13 @@
 #pragma once
 /// \file
 /// The shared side of `emit_photons`' keyed batch (emission.hpp, batch_sharing.hpp): this
-/// process traces its contiguous chunks, sends their outcomes and records as bytes, and fills in
-/// every other process's chunks from what they sent. Wire format of one process's part of a
-/// batch: 8 bytes of its busy seconds (a double: the next batch's split, `split_batch`), its
-/// photons' outcomes in index order, 4 bytes each (little-endian as the machine's: records << 3 |
-/// path_end), then its chunks' records in chunk order, as the records' bytes.
+/// process traces its chunks (claimed as it comes free, or its range of the speed split), sends
+/// their list, outcomes and records as bytes, and fills in every other process's chunks from what
+/// they sent. Wire format of one process's part of a batch: 8 bytes of its busy seconds (a
+/// double: the next batch's split, `split_batch`), 8 bytes of its chunk count K (a uint64), its K
+/// chunk indices (4 bytes each, increasing), its photons' outcomes chunk by chunk in index order,
+/// 4 bytes each (records << 3 | path_end), then its chunks' records in the same order, as the
+/// records' bytes; integers in the machine's byte order.
 /// Every process receives the same bytes, so every process that finds them malformed throws alike
 /// (records kept at the root: their message reaches process 0 alone, which throws alone and tells
 /// the others at their next collective, as a failed program does).
@@ -42,7 +44,10 @@ struct share_buffers {
     std::vector<std::size_t> sizes;
     std::vector<double> busy;         ///< process r's seconds between its last two collectives
     std::vector<std::size_t> traced;  ///< chunks process r traced in those seconds
-    std::vector<std::size_t> bounds;  ///< process r traces chunks [bounds[r], bounds[r + 1])
+    std::vector<std::size_t> bounds;  ///< the speed split: process r traces chunks [bounds[r], bounds[r + 1])
+    std::vector<std::uint32_t> claimed;            ///< this process's chunks of the batch, increasing
+    std::vector<std::vector<std::uint32_t>> lists; ///< process r's chunks of the batch, as it sent them
+    std::vector<std::uint32_t> owner;              ///< who traced each chunk of the batch
     std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now(); ///< the last collective's end
 };
 
@@ -56,12 +61,13 @@ inline void split_batch(std::size_t chunks, unsigned ranks, share_buffers& b) {
     b.bounds = speed_split(chunks, ranks, b.traced, b.busy);
 }
 
-/// A shared batch: traces this process's chunks [share_begin(rank), share_begin(rank + 1)) on
-/// `threads` threads with `trace_chunk`, sends their outcomes (each packed in 4 bytes: records << 3
-/// | end) and records, and fills `ends`, `kept` and `tallies` of every other process's chunks
-/// from what they sent, so that all of the batch is known on every process. When the sharing keeps
-/// the records at process 0 (`records_at_root_only`), the outcomes go to every process and the
-/// records to process 0 alone: process 0 sends no records (it has its own), and on the other
+/// A shared batch: traces this process's chunks on `threads` threads with `trace_chunk` (the
+/// chunks it claims as it comes free when the sharing `hands_out_chunks()`; otherwise its range of
+/// the speed split), sends their list, their outcomes (each packed in 4 bytes: records << 3 | end)
+/// and records, and fills `ends`, `kept` and `tallies` of every other process's chunks from what
+/// they sent, so that all of the batch is known on every process. When the sharing keeps the
+/// records at process 0 (`records_at_root_only`), the list and outcomes go to every process and
+/// the records to process 0 alone: process 0 sends no records (it has its own), and on the other
 /// processes `counts[c]` is chunk c's record count while `kept` holds only their own chunks'
 /// records (`counts` is left empty wherever `kept` is complete).
 /// (`trace_chunk` is type-erased: one instantiation a record type, not one a path function; with
@@ -76,40 +82,73 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     const unsigned ranks = sharing.ranks(), rank = sharing.rank();
     const bool at_root = sharing.records_at_root_only();
     const auto index_of = [&](std::size_t c) { return std::min(ends.size(), c * chunk); };
-    split_batch(chunks, ranks, buffers);
-    const std::size_t c0 = buffers.bounds[rank], c1 = buffers.bounds[rank + 1];
+    std::vector<std::uint32_t>& claimed = buffers.claimed;
     std::string failure;
+    claimed.clear();
     buffers.mine.clear();
     buffers.records.clear();
     counts.clear();
     try {
-        const std::size_t base = index_of(c0);
-        parallel_for(index_of(c1) - base, threads, chunk,
-                     [&](std::size_t b, std::size_t e) { trace_chunk(base + b, base + e); });
-        // The message: the outcomes, then the records chunk by chunk (in their own message, to
-        // process 0 alone, when the records stay at the root: none from process 0 itself).
-        std::size_t records = 0;
+        if (chunks >= (std::size_t(1) << 32))
+            throw std::length_error("photon::emit_photons: a shared batch has more than 2^32 chunks");
+        if (sharing.hands_out_chunks()) {
+            // In waves: one chunk at a time on one thread; otherwise two a thread, traced at once.
+            const std::size_t wave = threads <= 1 ? 1 : 2 * std::size_t(threads);
+            for (bool open = true; open;) {
+                const std::size_t first = claimed.size();
+                while (claimed.size() - first < wave) {
+                    const std::size_t c = sharing.claim_chunk(chunks);
+                    if (c == chunks) {
+                        open = false;
+                        break;
+                    }
+                    claimed.push_back(static_cast<std::uint32_t>(c));
+                }
+                parallel_for(claimed.size() - first, threads, 1, [&](std::size_t b, std::size_t e) {
+                    for (std::size_t i = first + b; i < first + e; ++i)
+                        trace_chunk(index_of(claimed[i]), index_of(std::size_t(claimed[i]) + 1));
+                });
+            }
+        } else {
+            split_batch(chunks, ranks, buffers);
+            const std::size_t c0 = buffers.bounds[rank], c1 = buffers.bounds[rank + 1];
+            for (std::size_t c = c0; c < c1; ++c) claimed.push_back(static_cast<std::uint32_t>(c));
+            const std::size_t base = index_of(c0);
+            parallel_for(index_of(c1) - base, threads, chunk,
+                         [&](std::size_t b, std::size_t e) { trace_chunk(base + b, base + e); });
+        }
+        // The message: 8 bytes of busy seconds since the last collective (for the split), 8 of
+        // the chunk count K, K chunk indices (4 bytes each, increasing), the chunks' outcomes in
+        // that order, then their records chunk by chunk (in their own message, to process 0
+        // alone, when the records stay at the root: none from process 0 itself).
+        std::size_t paths = 0, records = 0;
         const bool send_records = !at_root || rank != 0;
-        if (send_records)
-            for (std::size_t c = c0; c < c1; ++c) records += kept[c].size();
+        for (const std::uint32_t c : claimed) {
+            paths += index_of(std::size_t(c) + 1) - index_of(c);
+            if (send_records) records += kept[c].size();
+        }
         std::vector<std::byte>& record_bytes = at_root ? buffers.records : buffers.mine;
-        // 8 bytes first: this process's busy seconds since its last collective (for the split).
-        const std::size_t outcome_bytes = 8 + (index_of(c1) - base) * 4;
+        const std::size_t outcome_bytes = 16 + 4 * claimed.size() + 4 * paths;
         buffers.mine.resize(outcome_bytes + (at_root ? 0 : records * sizeof(Record)));
         if (at_root) buffers.records.resize(records * sizeof(Record));
         const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - buffers.since).count();
+        const std::uint64_t listed = claimed.size();
         std::memcpy(buffers.mine.data(), &busy, 8);
-        std::byte* at = buffers.mine.data() + 8;
-        for (std::size_t j = base; j < index_of(c1); ++j, at += 4) {
-            if (ends[j].records >= (1u << 29))
-                throw std::length_error("photon::emit_photons: a path appended more than 2^29 records");
-            const std::uint32_t packed = (ends[j].records << 3) | static_cast<std::uint32_t>(ends[j].end);
-            std::memcpy(at, &packed, 4);
-        }
+        std::memcpy(buffers.mine.data() + 8, &listed, 8);
+        if (!claimed.empty()) std::memcpy(buffers.mine.data() + 16, claimed.data(), 4 * claimed.size());
+        std::byte* at = buffers.mine.data() + 16 + 4 * claimed.size();
+        for (const std::uint32_t c : claimed)
+            for (std::size_t j = index_of(c); j < index_of(std::size_t(c) + 1); ++j, at += 4) {
+                if (ends[j].records >= (1u << 29))
+                    throw std::length_error("photon::emit_photons: a path appended more than 2^29 records");
+                const std::uint32_t packed = (ends[j].records << 3) | static_cast<std::uint32_t>(ends[j].end);
+                std::memcpy(at, &packed, 4);
+            }
         at = record_bytes.data() + (at_root ? 0 : outcome_bytes);
-        for (std::size_t c = c0; c < c1 && send_records; ++c) {
-            if (!kept[c].empty()) std::memcpy(at, kept[c].data(), kept[c].size() * sizeof(Record));
-            at += kept[c].size() * sizeof(Record);
+        for (std::size_t i = 0; i < claimed.size() && send_records; ++i) {
+            const auto& from = kept[claimed[i]];
+            if (!from.empty()) std::memcpy(at, from.data(), from.size() * sizeof(Record));
+            at += from.size() * sizeof(Record);
         }
     } catch (const std::exception& e) {
         failure = e.what();
@@ -124,42 +163,63 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     buffers.since = std::chrono::steady_clock::now();
     buffers.busy.assign(ranks, 0.0);
     buffers.traced.assign(ranks, 0);
-    // Every other process's outcomes (and, with the records in the same message, its records).
-    if (at_root && rank != 0) counts.assign(chunks, 0);
+    buffers.lists.resize(ranks);
+    // Who traced each chunk (`ranks`: nobody yet). Every process reads the same bytes, so every
+    // process refuses a malformed batch alike.
+    std::vector<std::uint32_t>& owner = buffers.owner;
+    owner.assign(chunks, ranks);
+    if (at_root) counts.assign(chunks, 0);
     const std::byte* from = buffers.all.data();
     for (unsigned r = 0; r < ranks; ++r) {
-        const std::size_t b0 = buffers.bounds[r], b1 = buffers.bounds[r + 1];
         const std::byte* end_of_rank = from + buffers.sizes[r];
-        if (buffers.sizes[r] < 8) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
+        std::uint64_t listed = 0;
+        if (buffers.sizes[r] < 16) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
         std::memcpy(&buffers.busy[r], from, 8);
-        buffers.traced[r] = b1 - b0;
-        from += 8;
+        std::memcpy(&listed, from + 8, 8);
+        if (listed > chunks || buffers.sizes[r] < 16 + 4 * listed)
+            throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
+        std::vector<std::uint32_t>& list = buffers.lists[r];
+        list.resize(static_cast<std::size_t>(listed));
+        if (listed > 0) std::memcpy(list.data(), from + 16, 4 * list.size());
+        from += 16 + 4 * list.size();
+        buffers.traced[r] = list.size();
+        std::size_t paths = 0;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            const std::uint32_t c = list[i];
+            if (c >= chunks || (i > 0 && c <= list[i - 1]))
+                throw std::runtime_error("photon::emit_photons: a process listed its chunks out of order");
+            if (owner[c] != ranks)
+                throw std::runtime_error("photon::emit_photons: chunk " + std::to_string(c) + " of a batch was traced by processes " +
+                                         std::to_string(owner[c]) + " and " + std::to_string(r));
+            owner[c] = r;
+            paths += index_of(std::size_t(c) + 1) - index_of(c);
+        }
         if (r == rank) {
-            for (std::size_t c = b0; c < b1 && !counts.empty(); ++c) counts[c] = kept[c].size();
+            for (std::size_t i = 0; i < list.size() && !counts.empty(); ++i) counts[list[i]] = kept[list[i]].size();
             from = end_of_rank;
             continue;
         }
-        const std::size_t n = index_of(b1) - index_of(b0);
-        if (buffers.sizes[r] < 8 + n * 4 || (at_root && buffers.sizes[r] != 8 + n * 4))
+        const std::size_t outcome_bytes = 4 * paths;
+        if (std::size_t(end_of_rank - from) < outcome_bytes || (at_root && std::size_t(end_of_rank - from) != outcome_bytes))
             throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
-        for (std::size_t j = index_of(b0); j < index_of(b1); ++j, from += 4) {
-            std::uint32_t packed = 0;
-            std::memcpy(&packed, from, 4);
-            if ((packed & 7u) > static_cast<std::uint32_t>(path_end::absorbed))
-                throw std::runtime_error("photon::emit_photons: a process sent a bad path end");
-            ends[j] = {packed >> 3, static_cast<path_end>(packed & 7u)};
-        }
-        for (std::size_t c = b0; c < b1; ++c) {
+        for (const std::uint32_t c : list)
+            for (std::size_t j = index_of(c); j < index_of(std::size_t(c) + 1); ++j, from += 4) {
+                std::uint32_t packed = 0;
+                std::memcpy(&packed, from, 4);
+                if ((packed & 7u) > static_cast<std::uint32_t>(path_end::absorbed))
+                    throw std::runtime_error("photon::emit_photons: a process sent a bad path end");
+                ends[j] = {packed >> 3, static_cast<path_end>(packed & 7u)};
+            }
+        for (const std::uint32_t c : list) {
             std::size_t records = 0;
             pass_stats tally;
-            for (std::size_t j = index_of(c); j < index_of(c + 1); ++j) {
+            for (std::size_t j = index_of(c); j < index_of(std::size_t(c) + 1); ++j) {
                 records += ends[j].records;
                 tally.count(ends[j].end);
             }
             tallies[c] = tally;
             if (at_root) {
-                if (rank == 0) kept[c].resize(records); // filled from the records' message below
-                else counts[c] = records;
+                counts[c] = records; // process 0: read by the records' message below, then cleared
                 continue;
             }
             if (std::size_t(end_of_rank - from) < records * sizeof(Record))
@@ -170,23 +230,29 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
         }
         if (from != end_of_rank) throw std::runtime_error("photon::emit_photons: a process sent extra bytes");
     }
+    for (std::size_t c = 0; c < chunks; ++c)
+        if (owner[c] == ranks)
+            throw std::runtime_error("photon::emit_photons: chunk " + std::to_string(c) + " of a batch was traced by no process");
     if (!at_root) return;
     // The records, to process 0 alone (every process got the same outcomes, so all are here).
     sharing.gather_to_root(buffers.records, buffers.all, buffers.sizes);
     buffers.since = std::chrono::steady_clock::now(); // the wait for the root is not busy time
     if (rank != 0) return;
+    // (kept is sized only now, not before the gather: the others need not wait for it.)
     from = buffers.all.data();
     for (unsigned r = 1; r < ranks; ++r) {
         const std::byte* end_of_rank = from + buffers.sizes[r];
-        for (std::size_t c = buffers.bounds[r]; c < buffers.bounds[r + 1]; ++c) {
-            const std::size_t bytes = kept[c].size() * sizeof(Record);
+        for (const std::uint32_t c : buffers.lists[r]) {
+            const std::size_t bytes = counts[c] * sizeof(Record);
             if (std::size_t(end_of_rank - from) < bytes)
                 throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
+            kept[c].resize(counts[c]);
             if (bytes > 0) std::memcpy(kept[c].data(), from, bytes);
             from += bytes;
         }
         if (from != end_of_rank) throw std::runtime_error("photon::emit_photons: a process sent extra bytes");
     }
+    counts.clear(); // kept is complete here
 }
 
 } // namespace photon::detail
