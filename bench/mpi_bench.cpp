@@ -1,20 +1,27 @@
 // mpi-bench: the sharded photon pass's scaling, and this machine's MPI latency and bandwidth.
-//   mpirun -n 2 mpi-bench [--scene FILE] [--caustic N] [--global N] [--repeats K] [--threads T]
-// Runs under exactly 2 ranks, in one run, interleaved (baseline, ceiling, shared to all, shared, baseline, ...: a
-// change of load on a shared machine falls on both alike):
+//   mpirun -n 2 mpi-bench [--scene FILE] [--caustic N] [--global N] [--repeats K] [--threads T] [--cold-heap]
+// Runs under exactly 2 ranks, in one run, interleaved (baseline, ceiling, then the four shared
+// passes, baseline, ...: a change of load on a shared machine falls on all alike):
 // - baseline: rank 0 alone traces photon-shoot's keyed pass (spec bundle, N caustic + N global)
 //   with no sharing (the one-process code path) while rank 1 waits without spinning;
-// - shared: both ranks trace the same pass, each batch shared (photon::mpi::batch_exchange), the
-//   records gathered to rank 0 only, as photon-shoot-mpi shares it (`keep_records_at_root`);
-// - shared to all: the same, every rank receiving every record, as photon-render-mpi shares it;
 // - the ceiling: both ranks trace the baseline's whole pass at once, sharing nothing (2 x the
 //   baseline over its wall is the most 2 cores give this work here: docs/performance.md, "What two
 //   cores give");
+// - shared: both ranks trace the same pass, each batch shared (photon::mpi::batch_exchange), with
+//   the records gathered to rank 0 only, as photon-shoot-mpi shares them (`keep_records_at_root`),
+//   or sent to every rank, as photon-render-mpi shares them; and each with the batch's chunks
+//   handed out as the ranks come free (photon::mpi's way) or by the speed split (the way before it,
+//   for comparison);
 // and prints the medians of wall time and of processor time (every rank's, MPI's polling
-// included), the ratio, the bytes a rank sent per photon emitted (counted in the exchange), and
-// a ping-pong between ranks 0 and 1: the latency (half the round trip of 8 bytes) and the
-// bandwidth (4 MiB messages); and each rank's time in the exchanges (communication plus waiting
-// for the other rank: load imbalance, or a rank without a core). Both passes' photons are checked to be the same (else exit 1).
+// included), the ratios, the bytes a rank sent per photon emitted (counted in the exchange), each
+// rank's time in the exchanges (communication plus waiting for the other rank: load imbalance, or
+// a rank without a core) and tickets drawn, and a ping-pong between ranks 0 and 1: the latency
+// (half the round trip of 8 bytes) and the bandwidth (4 MiB messages). Every shared pass's
+// photons are checked to be the baseline's (else exit 1). As photon-shoot does, every rank first
+// makes its heap ready for the run's buffers (examples/warm_heap.hpp; --cold-heap: not), and the
+// passes' photons are kept as the tracer returns them (a copy would be serial work on rank 0 that
+// no program does).
+#include <photon/io/photon_file.hpp>
 #include <photon/mpi/batch_exchange.hpp>
 #include <photon/mpi/environment.hpp>
 #include <photon/scene/build.hpp>
@@ -26,7 +33,10 @@
 
 #include <mpi.h>
 
+#include "../examples/warm_heap.hpp"
+
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -41,25 +51,24 @@ namespace {
 using scene_t = photon::scene<photon::sphere, photon::plane>;
 using clock_type = std::chrono::steady_clock;
 
+using tracer_t = photon::photon_tracer<scene_t, photon::spec_bundle>;
+
+/// Both passes' results as the tracer returns them (kept, not copied: a copy of the records would
+/// be serial work on rank 0 that no program does).
 struct pass_out {
-    std::vector<photon::photon_t> caustic, global;
+    tracer_t::storage_type caustic, global;
     std::uint64_t emitted = 0;
 };
 
 pass_out shoot(const scene_t& scene, std::size_t caustic, std::size_t global, unsigned threads,
                photon::batch_sharing* sharing) {
-    photon::photon_tracer<scene_t, photon::spec_bundle> tracer(
-        scene, {.seed = 1, .threads = threads, .streams = photon::stream_mode::keyed, .sharing = sharing});
+    tracer_t tracer(scene, {.seed = 1, .threads = threads, .streams = photon::stream_mode::keyed, .sharing = sharing});
     auto c = tracer.shoot_caustic(caustic);
     auto g = tracer.shoot_global(global);
-    pass_out out;
-    out.caustic.assign(c.photons.begin(), c.photons.end());
-    out.global.assign(g.photons.begin(), g.photons.end());
-    out.emitted = c.stats.emitted + g.stats.emitted;
-    return out;
+    return {std::move(c.photons), std::move(g.photons), c.stats.emitted + g.stats.emitted};
 }
 
-bool same(const std::vector<photon::photon_t>& a, const std::vector<photon::photon_t>& b) {
+bool same(const tracer_t::storage_type& a, const tracer_t::storage_type& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i)
         if (a[i].position() != b[i].position() || a[i].power() != b[i].power() ||
@@ -120,12 +129,15 @@ int main(int argc, char** argv) {
     const int rank = int(mpi.rank());
     std::string scene_file = PHOTON_SCENES_DIR "/airball.txt";
     unsigned long long caustic = 100'000, global = 100'000, repeats = 5, threads = 1;
+    bool cold_heap = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         unsigned long long* target = a == "--caustic" ? &caustic : a == "--global" ? &global
                                    : a == "--repeats" ? &repeats : a == "--threads" ? &threads : nullptr;
         if (a == "--scene" && i + 1 < argc) {
             scene_file = argv[++i];
+        } else if (a == "--cold-heap") {
+            cold_heap = true;
         } else if (target != nullptr && i + 1 < argc && whole(argv[i + 1], *target) && *target <= 100'000'000) {
             ++i;
         } else {
@@ -138,13 +150,33 @@ int main(int argc, char** argv) {
         return 2;
     }
     const scene_t scene = photon::make_scene<scene_t>(photon::read_scene_file(scene_file));
+    // The heap made ready as photon-shoot(-mpi) makes it on every rank (examples/warm_heap.hpp,
+    // with photon-shoot's bytes a photon for text output), unless --cold-heap.
+    if (!cold_heap) photon::examples::warm_heap((caustic + global) * (72 + 64 + photon::max_position_line), unsigned(threads));
     photon::mpi::batch_exchange exchange(MPI_COMM_WORLD, unsigned(threads));
-    std::vector<double> base_wall, base_cpu, pair_wall, shared_wall, shared_cpu, all_wall, all_cpu;
-    pass_out base, shared, to_all;
-    std::uint64_t bytes_before = 0, rounds = 0;
-    std::vector<double> exchange_seconds;
+    std::vector<double> base_wall, base_cpu, pair_wall;
+    pass_out base;
+    // The shared passes: records to rank 0 (photon-shoot-mpi) or to all (photon-render-mpi), the
+    // chunks handed out as the ranks come free (photon::mpi's default) or the speed split.
+    struct shared_series {
+        const char* name = "";
+        bool at_root = true, hand_out = true;
+        std::vector<double> wall, cpu, in_exchange;
+        std::uint64_t bytes = 0, rounds = 0, draws = 0;
+        pass_out out;
+    };
+    std::vector<shared_series> shared(4);
+    shared[0].name = "records to rank 0, handed out (photon-shoot-mpi)";
+    shared[1].name = "records to rank 0, speed split";
+    shared[2].name = "records to all, handed out (photon-render-mpi)";
+    shared[3].name = "records to all, speed split";
+    for (std::size_t k = 0; k < shared.size(); ++k) {
+        shared[k].at_root = k < 2;
+        shared[k].hand_out = k % 2 == 0;
+    }
     for (unsigned long long r = 0; r < repeats; ++r) {
         MPI_Barrier(MPI_COMM_WORLD);
+        base = {}; // the last repeat's photons are freed before the clock starts (also below)
         if (rank == 0) {
             const double c0 = cpu_seconds();
             const auto t0 = clock_type::now();
@@ -162,82 +194,73 @@ int main(int argc, char** argv) {
             MPI_Barrier(MPI_COMM_WORLD);
             pair_wall.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
         }
-        // Every record to every rank (photon-render-mpi's sharing).
-        {
-            exchange.keep_records_at_root(false);
+        for (shared_series& run : shared) {
+            exchange.keep_records_at_root(run.at_root);
+            exchange.hand_out_chunks(run.hand_out);
+            const std::uint64_t bytes = exchange.bytes_sent(), rounds = exchange.rounds(), draws = exchange.draws();
+            const double waited = exchange.seconds_in_exchange();
+            run.out = {};
             MPI_Barrier(MPI_COMM_WORLD);
             const double c0 = cpu_seconds();
             const auto t0 = clock_type::now();
-            to_all = shoot(scene, caustic, global, unsigned(threads), &exchange);
+            run.out = shoot(scene, caustic, global, unsigned(threads), &exchange);
             MPI_Barrier(MPI_COMM_WORLD);
-            all_wall.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
+            run.wall.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
             double cpu = cpu_seconds() - c0, sum = 0;
             MPI_Reduce(&cpu, &sum, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
-            all_cpu.push_back(sum);
+            run.cpu.push_back(sum);
+            run.in_exchange.push_back(exchange.seconds_in_exchange() - waited);
+            run.bytes = exchange.bytes_sent() - bytes;
+            run.rounds = exchange.rounds() - rounds;
+            run.draws = exchange.draws() - draws;
         }
-        // The records to rank 0 only (photon-shoot-mpi's sharing).
-        exchange.keep_records_at_root(true);
-        bytes_before = exchange.bytes_sent();
-        const double waited_before = exchange.seconds_in_exchange();
-        const std::uint64_t rounds_before = exchange.rounds();
-        MPI_Barrier(MPI_COMM_WORLD);
-        const double c0 = cpu_seconds();
-        const auto t0 = clock_type::now();
-        shared = shoot(scene, caustic, global, unsigned(threads), &exchange);
-        MPI_Barrier(MPI_COMM_WORLD);
-        const double wall = std::chrono::duration<double>(clock_type::now() - t0).count();
-        double cpu = cpu_seconds() - c0, sum = 0;
-        MPI_Reduce(&cpu, &sum, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
-        exchange_seconds.push_back(exchange.seconds_in_exchange() - waited_before);
-        rounds = exchange.rounds() - rounds_before;
-        shared_wall.push_back(wall);
-        shared_cpu.push_back(sum);
     }
-    // Bytes of one shared pass, each rank's and in all.
-    const double mine = double(exchange.bytes_sent() - bytes_before);
-    double sent[2] = {0, 0}, in_exchange[2] = {0, 0};
-    MPI_Gather(&mine, 1, MPI_DOUBLE, sent, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    const double my_exchange = median(exchange_seconds);
-    MPI_Gather(&my_exchange, 1, MPI_DOUBLE, in_exchange, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    // Each series' last pass: bytes, time in the exchanges (medians) and draws, each rank's.
+    struct rank_figures {
+        double bytes, in_exchange, draws;
+    };
+    std::vector<std::array<rank_figures, 2>> figures(shared.size());
+    for (std::size_t k = 0; k < shared.size(); ++k) {
+        const rank_figures mine{double(shared[k].bytes), median(shared[k].in_exchange), double(shared[k].draws)};
+        MPI_Gather(&mine, 3, MPI_DOUBLE, figures[k].data(), 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    }
     const double latency = ping_pong(rank, 8, 2000);
     const double big = double(1 << 22);
     const double bandwidth = big / ping_pong(rank, std::size_t(big), 50);
     if (rank != 0) return 0;
-    if (!same(base.caustic, shared.caustic) || !same(base.global, shared.global) ||
-        !same(base.caustic, to_all.caustic) || !same(base.global, to_all.global)) {
-        std::fprintf(stderr, "mpi-bench: the shared pass's photons differ from one process's\n");
-        return 1;
-    }
-    const double bw = median(base_wall), sw = median(shared_wall);
+    for (const shared_series& run : shared)
+        if (!same(base.caustic, run.out.caustic) || !same(base.global, run.out.global)) {
+            std::fprintf(stderr, "mpi-bench: the shared pass's photons (%s) differ from one process's\n", run.name);
+            return 1;
+        }
+    const double bw = median(base_wall), ceiling = threads == 1 ? 2.0 * bw / median(pair_wall) : 0.0;
+    const double emitted = double(base.emitted);
     std::printf("scene %s, %llu caustic + %llu global stored, %llu photons emitted, %llu thread(s) a rank, "
                 "median of %llu\n",
-                scene_file.c_str(), caustic, global, static_cast<unsigned long long>(shared.emitted), threads, repeats);
+                scene_file.c_str(), caustic, global, static_cast<unsigned long long>(base.emitted), threads, repeats);
     std::printf("1 rank  (no sharing)  wall %.4f s  cpu %.4f s\n", bw, median(base_cpu));
-    std::printf("2 ranks (shared, records to rank 0: photon-shoot-mpi)  wall %.4f s  cpu %.4f s (both ranks)\n", sw,
-                median(shared_cpu));
-    std::printf("2 ranks (shared, records to all: photon-render-mpi)   wall %.4f s  cpu %.4f s (both ranks)\n",
-                median(all_wall), median(all_cpu));
-    std::printf("speed-up 2 ranks / 1 rank: %.3fx (wall); processor time ratio %.3f (records to all: %.3fx, %.3f)\n",
-                bw / sw, median(shared_cpu) / median(base_cpu), bw / median(all_wall),
-                median(all_cpu) / median(base_cpu));
-    if (threads == 1) {
-        const double ceiling = 2.0 * bw / median(pair_wall);
-        std::printf("ceiling: both ranks alone at once, sharing nothing: wall %.4f s; 2 x 1 rank / that = %.3fx; the "
-                    "speed-up is %.0f%% of it\n",
-                    median(pair_wall), ceiling, 100.0 * (bw / sw) / ceiling);
-    } else {
+    if (threads == 1)
+        std::printf("ceiling: both ranks alone at once, sharing nothing: wall %.4f s; 2 x 1 rank / that = %.3fx\n",
+                    median(pair_wall), ceiling);
+    else
         std::printf("ceiling: measured with --threads 1 only (with %llu threads a rank, two passes at once would share "
                     "their cores)\n",
                     threads);
+    for (std::size_t k = 0; k < shared.size(); ++k) {
+        const shared_series& run = shared[k];
+        const auto& f = figures[k];
+        const double wall = median(run.wall);
+        std::printf("2 ranks, %s:\n  wall %.4f s, cpu %.4f s (both ranks): speed-up %.3fx, processor time ratio %.3f",
+                    run.name, wall, median(run.cpu), bw / wall, median(run.cpu) / median(base_cpu));
+        if (threads == 1) std::printf(", %.0f%% of the ceiling", 100.0 * (bw / wall) / ceiling);
+        std::printf("\n  bytes sent per photon emitted: rank 0 %.2f, rank 1 %.2f, all %.2f (%zu-byte records, %llu "
+                    "batches)\n",
+                    f[0].bytes / (emitted / 2), f[1].bytes / (emitted / 2), (f[0].bytes + f[1].bytes) / emitted,
+                    sizeof(photon::photon_t), static_cast<unsigned long long>(run.rounds));
+        std::printf("  time in the exchanges (waiting for the other rank included): rank 0 %.4f s, rank 1 %.4f s; "
+                    "tickets drawn: %.0f and %.0f\n",
+                    f[0].in_exchange, f[1].in_exchange, f[0].draws, f[1].draws);
     }
-    std::printf("bytes sent per photon emitted (records to rank 0): rank 0 %.2f, rank 1 %.2f, all %.2f (%zu-byte "
-                "records, %llu batches a rank)\n",
-                sent[0] / (double(shared.emitted) / 2), sent[1] / (double(shared.emitted) / 2),
-                (sent[0] + sent[1]) / double(shared.emitted), sizeof(photon::photon_t),
-                static_cast<unsigned long long>(rounds));
-    std::printf("time in the exchanges (median, waiting for the other rank included): rank 0 %.4f s, rank 1 "
-                "%.4f s, of %.4f s\n",
-                in_exchange[0], in_exchange[1], sw);
     std::printf("ping-pong rank 0 <-> 1: latency %.2f us (8 B, half round trip), bandwidth %.2f GB/s (4 MiB)\n",
                 latency * 1e6, bandwidth / 1e9);
     return 0;
