@@ -295,6 +295,7 @@ void emit_photons(const std::vector<light>& lights, const std::vector<stop_rule>
                     const std::size_t begin = c * chunk, end = std::min(ends.size(), begin + chunk);
                     if (e.take_whole(end - begin, tallies[c], kept[c], counts.empty() ? kept[c].size() : counts[c]))
                         continue;
+                    detail::fill_outcomes(share, c, begin, end, ends, tallies[c]); // another process's chunk
                     std::size_t at = 0;
                     for (std::size_t j = begin; j < end && !e.done(); ++j) {
                         e.take(ends[j].end, kept[c], at, ends[j].records);

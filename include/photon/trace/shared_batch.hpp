@@ -5,9 +5,13 @@
 /// their list, outcomes and records as bytes, and fills in every other process's chunks from what
 /// they sent. Wire format of one process's part of a batch: 8 bytes of its busy seconds (a
 /// double: the next batch's split, `split_batch`), 8 bytes of its chunk count K (a uint64), its K
-/// chunk indices (4 bytes each, increasing), its photons' outcomes chunk by chunk in index order,
-/// 4 bytes each (records << 3 | path_end), then its chunks' records in the same order, as the
-/// records' bytes; integers in the machine's byte order.
+/// chunk indices (4 bytes each, increasing), K chunk summaries of 32 bytes (the chunk's record
+/// count, a uint64, then its paths that ended escaped, at the bounce limit, opaque at the first
+/// hit, non-finite and absorbed, a uint32 each, and 4 zero bytes), its photons' outcomes chunk by
+/// chunk in index order, 4 bytes each (records << 3 | path_end), then its chunks' records in the
+/// same order, as the records' bytes; integers in the machine's byte order. A chunk that the take
+/// loop takes whole needs only its summary; the outcomes of another process's chunk are read only
+/// when the take goes into it path by path (`fill_outcomes`: at most a few chunks a light).
 /// Every process receives the same bytes, so every process that finds them malformed throws alike
 /// (records kept at the root: their message reaches process 0 alone, which throws alone and tells
 /// the others at their next collective, as a failed program does).
@@ -48,8 +52,70 @@ struct share_buffers {
     std::vector<std::uint32_t> claimed;            ///< this process's chunks of the batch, increasing
     std::vector<std::vector<std::uint32_t>> lists; ///< process r's chunks of the batch, as it sent them
     std::vector<std::uint32_t> owner;              ///< who traced each chunk of the batch
+    std::vector<std::size_t> outcomes_at;          ///< where chunk c's outcomes are in `all` (npos: in `ends`)
+    std::vector<std::size_t> records_of;           ///< chunk c's record count, as its summary gave it
+    std::vector<std::byte> gathered;               ///< the records gathered at process 0 (`all` keeps the outcomes)
     std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now(); ///< the last collective's end
 };
+
+/// A chunk's summary on the wire (see the file comment).
+inline constexpr std::size_t summary_bytes = 32;
+
+/// Writes a chunk's summary: its record count and path-end counts.
+inline void write_summary(std::byte* at, std::uint64_t records, const pass_stats& t) {
+    const std::uint32_t ends[6] = {static_cast<std::uint32_t>(t.escaped), static_cast<std::uint32_t>(t.bounce_limit),
+                                   static_cast<std::uint32_t>(t.opaque_first_hit), static_cast<std::uint32_t>(t.non_finite),
+                                   static_cast<std::uint32_t>(t.absorbed), 0};
+    std::memcpy(at, &records, 8);
+    std::memcpy(at + 8, ends, sizeof ends);
+}
+
+/// Reads the summary of a chunk of `paths` paths into `t` (its path-end counts) and returns its
+/// record count; throws when the counts cannot be a chunk's of `paths` paths.
+inline std::uint64_t read_summary(const std::byte* at, std::size_t paths, pass_stats& t) {
+    std::uint64_t records = 0;
+    std::uint32_t ends[6] = {};
+    std::memcpy(&records, at, 8);
+    std::memcpy(ends, at + 8, sizeof ends);
+    const std::uint64_t ended = std::uint64_t(ends[0]) + ends[1] + ends[2] + ends[3] + ends[4];
+    if (ended > paths || ends[5] != 0 || records >= (std::uint64_t(paths) << 29))
+        throw std::runtime_error("photon::emit_photons: a process sent a bad chunk summary");
+    t = pass_stats{};
+    t.escaped = ends[0];
+    t.bounce_limit = ends[1];
+    t.opaque_first_hit = ends[2];
+    t.non_finite = ends[3];
+    t.absorbed = ends[4];
+    return records;
+}
+
+/// Fills `ends` over chunk c of the batch (indices [begin, end)) from the outcomes another
+/// process sent, unless they are already there (this process's chunk, or read before); throws
+/// when they are malformed or do not add up to the chunk's summary. The take loop calls it before
+/// it takes chunk c path by path; every process reads the same bytes for the same chunks, so all
+/// refuse alike.
+inline void fill_outcomes(share_buffers& b, std::size_t c, std::size_t begin, std::size_t end,
+                          std::vector<path_outcome>& ends, const pass_stats& summary) {
+    constexpr std::size_t npos = static_cast<std::size_t>(-1);
+    if (c >= b.outcomes_at.size() || b.outcomes_at[c] == npos) return;
+    const std::byte* from = b.all.data() + b.outcomes_at[c];
+    std::uint64_t records = 0;
+    pass_stats tally;
+    for (std::size_t j = begin; j < end; ++j, from += 4) {
+        std::uint32_t packed = 0;
+        std::memcpy(&packed, from, 4);
+        if ((packed & 7u) > static_cast<std::uint32_t>(path_end::absorbed))
+            throw std::runtime_error("photon::emit_photons: a process sent a bad path end");
+        ends[j] = {packed >> 3, static_cast<path_end>(packed & 7u)};
+        records += packed >> 3;
+        tally.count(ends[j].end);
+    }
+    if (records != b.records_of[c] || tally.escaped != summary.escaped || tally.bounce_limit != summary.bounce_limit ||
+        tally.opaque_first_hit != summary.opaque_first_hit || tally.non_finite != summary.non_finite ||
+        tally.absorbed != summary.absorbed)
+        throw std::runtime_error("photon::emit_photons: a process sent outcomes that disagree with its chunk's summary");
+    b.outcomes_at[c] = npos;
+}
 
 /// Process r's chunks of a batch of `chunks` (bounds[r] to bounds[r + 1]): the even split of
 /// `share_begin` for the first batch; then in proportion to each process's speed in the last
@@ -117,10 +183,10 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
             parallel_for(index_of(c1) - base, threads, chunk,
                          [&](std::size_t b, std::size_t e) { trace_chunk(base + b, base + e); });
         }
-        // The message: 8 bytes of busy seconds since the last collective (for the split), 8 of
-        // the chunk count K, K chunk indices (4 bytes each, increasing), the chunks' outcomes in
-        // that order, then their records chunk by chunk (in their own message, to process 0
-        // alone, when the records stay at the root: none from process 0 itself).
+        // The message (see the file comment): busy seconds since the last collective (for the
+        // split), the chunk list, the chunks' summaries and outcomes, then their records (in
+        // their own message, to process 0 alone, when the records stay at the root: none from
+        // process 0 itself).
         std::size_t paths = 0, records = 0;
         const bool send_records = !at_root || rank != 0;
         for (const std::uint32_t c : claimed) {
@@ -128,7 +194,7 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
             if (send_records) records += kept[c].size();
         }
         std::vector<std::byte>& record_bytes = at_root ? buffers.records : buffers.mine;
-        const std::size_t outcome_bytes = 16 + 4 * claimed.size() + 4 * paths;
+        const std::size_t outcome_bytes = 16 + (4 + summary_bytes) * claimed.size() + 4 * paths;
         buffers.mine.resize(outcome_bytes + (at_root ? 0 : records * sizeof(Record)));
         if (at_root) buffers.records.resize(records * sizeof(Record));
         const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - buffers.since).count();
@@ -137,6 +203,10 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
         std::memcpy(buffers.mine.data() + 8, &listed, 8);
         if (!claimed.empty()) std::memcpy(buffers.mine.data() + 16, claimed.data(), 4 * claimed.size());
         std::byte* at = buffers.mine.data() + 16 + 4 * claimed.size();
+        for (const std::uint32_t c : claimed) {
+            write_summary(at, kept[c].size(), tallies[c]);
+            at += summary_bytes;
+        }
         for (const std::uint32_t c : claimed)
             for (std::size_t j = index_of(c); j < index_of(std::size_t(c) + 1); ++j, at += 4) {
                 if (ends[j].records >= (1u << 29))
@@ -166,17 +236,21 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     buffers.lists.resize(ranks);
     // Who traced each chunk (`ranks`: nobody yet). Every process reads the same bytes, so every
     // process refuses a malformed batch alike.
+    constexpr std::size_t npos = static_cast<std::size_t>(-1);
     std::vector<std::uint32_t>& owner = buffers.owner;
     owner.assign(chunks, ranks);
+    buffers.outcomes_at.assign(chunks, npos);
+    buffers.records_of.assign(chunks, 0);
     if (at_root) counts.assign(chunks, 0);
-    const std::byte* from = buffers.all.data();
+    const std::byte* const all = buffers.all.data();
+    const std::byte* from = all;
     for (unsigned r = 0; r < ranks; ++r) {
         const std::byte* end_of_rank = from + buffers.sizes[r];
         std::uint64_t listed = 0;
         if (buffers.sizes[r] < 16) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
         std::memcpy(&buffers.busy[r], from, 8);
         std::memcpy(&listed, from + 8, 8);
-        if (listed > chunks || buffers.sizes[r] < 16 + 4 * listed)
+        if (listed > chunks || buffers.sizes[r] < 16 + (4 + summary_bytes) * listed)
             throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
         std::vector<std::uint32_t>& list = buffers.lists[r];
         list.resize(static_cast<std::size_t>(listed));
@@ -199,30 +273,25 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
             from = end_of_rank;
             continue;
         }
-        const std::size_t outcome_bytes = 4 * paths;
-        if (std::size_t(end_of_rank - from) < outcome_bytes || (at_root && std::size_t(end_of_rank - from) != outcome_bytes))
+        if (std::size_t(end_of_rank - from) < summary_bytes * list.size() + 4 * paths ||
+            (at_root && std::size_t(end_of_rank - from) != summary_bytes * list.size() + 4 * paths))
             throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
-        for (const std::uint32_t c : list)
-            for (std::size_t j = index_of(c); j < index_of(std::size_t(c) + 1); ++j, from += 4) {
-                std::uint32_t packed = 0;
-                std::memcpy(&packed, from, 4);
-                if ((packed & 7u) > static_cast<std::uint32_t>(path_end::absorbed))
-                    throw std::runtime_error("photon::emit_photons: a process sent a bad path end");
-                ends[j] = {packed >> 3, static_cast<path_end>(packed & 7u)};
-            }
+        // The summaries give each chunk's tally and record count; its outcomes stay where they
+        // are until the take loop needs them (fill_outcomes).
         for (const std::uint32_t c : list) {
-            std::size_t records = 0;
-            pass_stats tally;
-            for (std::size_t j = index_of(c); j < index_of(std::size_t(c) + 1); ++j) {
-                records += ends[j].records;
-                tally.count(ends[j].end);
-            }
-            tallies[c] = tally;
-            if (at_root) {
-                counts[c] = records; // process 0: read by the records' message below, then cleared
-                continue;
-            }
-            if (std::size_t(end_of_rank - from) < records * sizeof(Record))
+            const std::size_t n = index_of(std::size_t(c) + 1) - index_of(c);
+            buffers.records_of[c] = static_cast<std::size_t>(read_summary(from, n, tallies[c]));
+            if (at_root) counts[c] = buffers.records_of[c]; // process 0: read by the records' message below, then cleared
+            from += summary_bytes;
+        }
+        for (const std::uint32_t c : list) {
+            buffers.outcomes_at[c] = static_cast<std::size_t>(from - all);
+            from += 4 * (index_of(std::size_t(c) + 1) - index_of(c));
+        }
+        if (at_root) continue;
+        for (const std::uint32_t c : list) {
+            const std::size_t records = buffers.records_of[c];
+            if (std::size_t(end_of_rank - from) / sizeof(Record) < records)
                 throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
             kept[c].resize(records);
             if (records > 0) std::memcpy(kept[c].data(), from, records * sizeof(Record));
@@ -234,12 +303,13 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
         if (owner[c] == ranks)
             throw std::runtime_error("photon::emit_photons: chunk " + std::to_string(c) + " of a batch was traced by no process");
     if (!at_root) return;
-    // The records, to process 0 alone (every process got the same outcomes, so all are here).
-    sharing.gather_to_root(buffers.records, buffers.all, buffers.sizes);
+    // The records, to process 0 alone (every process got the same outcomes, so all are here), in
+    // their own buffer: `all` keeps the outcomes for fill_outcomes.
+    sharing.gather_to_root(buffers.records, buffers.gathered, buffers.sizes);
     buffers.since = std::chrono::steady_clock::now(); // the wait for the root is not busy time
     if (rank != 0) return;
     // (kept is sized only now, not before the gather: the others need not wait for it.)
-    from = buffers.all.data();
+    from = buffers.gathered.data();
     for (unsigned r = 1; r < ranks; ++r) {
         const std::byte* end_of_rank = from + buffers.sizes[r];
         for (const std::uint32_t c : buffers.lists[r]) {
