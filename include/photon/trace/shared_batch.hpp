@@ -4,14 +4,16 @@
 /// process traces its chunks (claimed as it comes free, or its range of the speed split), sends
 /// their list, outcomes and records as bytes, and fills in every other process's chunks from what
 /// they sent. Wire format of one process's part of a batch: 8 bytes of its busy seconds (a
-/// double: the next batch's split, `split_batch`), 8 bytes of its chunk count K (a uint64), its K
-/// chunk indices (4 bytes each, increasing), K chunk summaries of 32 bytes (the chunk's record
-/// count, a uint64, then its paths that ended escaped, at the bounce limit, opaque at the first
-/// hit, non-finite and absorbed, a uint32 each, and 4 zero bytes), its photons' outcomes chunk by
-/// chunk in index order, 4 bytes each (records << 3 | path_end), then its chunks' records in the
-/// same order, as the records' bytes; integers in the machine's byte order. A chunk that the take
-/// loop takes whole needs only its summary; the outcomes of another process's chunk are read only
-/// when the take goes into it path by path (`fill_outcomes`: at most a few chunks a light).
+/// double: the next batch's split, `split_batch`), 8 bytes of its chunk count K (a uint64), then
+/// K blocks, one a chunk in increasing chunk order: the chunk's index (a uint32) and 4 zero bytes,
+/// its summary of 32 bytes (its record count, a uint64, then its paths that ended escaped, at the
+/// bounce limit, opaque at the first hit, non-finite and absorbed, a uint32 each, and 4 zero
+/// bytes), its photons' outcomes in index order, 4 bytes each (records << 3 | path_end), and its
+/// records, as the records' bytes (when the records stay at the root they go, chunk after chunk,
+/// in a message of their own); integers in the machine's byte order. A block is written as soon
+/// as its chunk is traced, while its records are still in cache. A chunk that the take loop takes
+/// whole needs only its summary; the outcomes of another process's chunk are read only when the
+/// take goes into it path by path (`fill_outcomes`: at most a few chunks a light).
 /// Every process receives the same bytes, so every process that finds them malformed throws alike
 /// (records kept at the root: their message reaches process 0 alone, which throws alone and tells
 /// the others at their next collective, as a failed program does).
@@ -58,8 +60,9 @@ struct share_buffers {
     std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now(); ///< the last collective's end
 };
 
-/// A chunk's summary on the wire (see the file comment).
+/// A chunk's summary on the wire, and the block head it is part of (see the file comment).
 inline constexpr std::size_t summary_bytes = 32;
+inline constexpr std::size_t block_head_bytes = 8 + summary_bytes;
 
 /// Writes a chunk's summary: its record count and path-end counts.
 inline void write_summary(std::byte* at, std::uint64_t records, const pass_stats& t) {
@@ -154,9 +157,35 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     buffers.mine.clear();
     buffers.records.clear();
     counts.clear();
+    const bool send_records = !at_root || rank != 0;
+    // This process's part (see the file comment): its header, then a block a chunk, appended as
+    // soon as the chunk is traced (its records are still in cache), records to a message of their
+    // own when they stay at the root.
+    const auto append_block = [&](std::uint32_t c) {
+        const std::size_t b = index_of(c), e = index_of(std::size_t(c) + 1);
+        std::vector<std::byte>& m = buffers.mine;
+        const std::size_t at0 = m.size();
+        m.resize(at0 + block_head_bytes + 4 * (e - b));
+        std::byte* at = m.data() + at0;
+        const std::uint32_t head[2] = {c, 0};
+        std::memcpy(at, head, 8);
+        write_summary(at + 8, kept[c].size(), tallies[c]);
+        at += block_head_bytes;
+        for (std::size_t j = b; j < e; ++j, at += 4) {
+            if (ends[j].records >= (1u << 29))
+                throw std::length_error("photon::emit_photons: a path appended more than 2^29 records");
+            const std::uint32_t packed = (ends[j].records << 3) | static_cast<std::uint32_t>(ends[j].end);
+            std::memcpy(at, &packed, 4);
+        }
+        if (!send_records || kept[c].empty()) return;
+        const auto* bytes = reinterpret_cast<const std::byte*>(kept[c].data());
+        std::vector<std::byte>& to = at_root ? buffers.records : m;
+        to.insert(to.end(), bytes, bytes + kept[c].size() * sizeof(Record));
+    };
     try {
         if (chunks >= (std::size_t(1) << 32))
             throw std::length_error("photon::emit_photons: a shared batch has more than 2^32 chunks");
+        buffers.mine.resize(16);
         if (sharing.hands_out_chunks()) {
             // In waves: one chunk at a time on one thread; otherwise two a thread, traced at once.
             const std::size_t wave = threads <= 1 ? 1 : 2 * std::size_t(threads);
@@ -174,6 +203,7 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
                     for (std::size_t i = first + b; i < first + e; ++i)
                         trace_chunk(index_of(claimed[i]), index_of(std::size_t(claimed[i]) + 1));
                 });
+                for (std::size_t i = first; i < claimed.size(); ++i) append_block(claimed[i]);
             }
         } else {
             split_batch(chunks, ranks, buffers);
@@ -182,44 +212,13 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
             const std::size_t base = index_of(c0);
             parallel_for(index_of(c1) - base, threads, chunk,
                          [&](std::size_t b, std::size_t e) { trace_chunk(base + b, base + e); });
+            for (const std::uint32_t c : claimed) append_block(c);
         }
-        // The message (see the file comment): busy seconds since the last collective (for the
-        // split), the chunk list, the chunks' summaries and outcomes, then their records (in
-        // their own message, to process 0 alone, when the records stay at the root: none from
-        // process 0 itself).
-        std::size_t paths = 0, records = 0;
-        const bool send_records = !at_root || rank != 0;
-        for (const std::uint32_t c : claimed) {
-            paths += index_of(std::size_t(c) + 1) - index_of(c);
-            if (send_records) records += kept[c].size();
-        }
-        std::vector<std::byte>& record_bytes = at_root ? buffers.records : buffers.mine;
-        const std::size_t outcome_bytes = 16 + (4 + summary_bytes) * claimed.size() + 4 * paths;
-        buffers.mine.resize(outcome_bytes + (at_root ? 0 : records * sizeof(Record)));
-        if (at_root) buffers.records.resize(records * sizeof(Record));
+        // The header: busy seconds since the last collective (for the split) and the chunk count.
         const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - buffers.since).count();
         const std::uint64_t listed = claimed.size();
         std::memcpy(buffers.mine.data(), &busy, 8);
         std::memcpy(buffers.mine.data() + 8, &listed, 8);
-        if (!claimed.empty()) std::memcpy(buffers.mine.data() + 16, claimed.data(), 4 * claimed.size());
-        std::byte* at = buffers.mine.data() + 16 + 4 * claimed.size();
-        for (const std::uint32_t c : claimed) {
-            write_summary(at, kept[c].size(), tallies[c]);
-            at += summary_bytes;
-        }
-        for (const std::uint32_t c : claimed)
-            for (std::size_t j = index_of(c); j < index_of(std::size_t(c) + 1); ++j, at += 4) {
-                if (ends[j].records >= (1u << 29))
-                    throw std::length_error("photon::emit_photons: a path appended more than 2^29 records");
-                const std::uint32_t packed = (ends[j].records << 3) | static_cast<std::uint32_t>(ends[j].end);
-                std::memcpy(at, &packed, 4);
-            }
-        at = record_bytes.data() + (at_root ? 0 : outcome_bytes);
-        for (std::size_t i = 0; i < claimed.size() && send_records; ++i) {
-            const auto& from = kept[claimed[i]];
-            if (!from.empty()) std::memcpy(at, from.data(), from.size() * sizeof(Record));
-            at += from.size() * sizeof(Record);
-        }
     } catch (const std::exception& e) {
         failure = e.what();
         if (failure.empty()) failure = "unknown failure";
@@ -246,56 +245,55 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
     const std::byte* from = all;
     for (unsigned r = 0; r < ranks; ++r) {
         const std::byte* end_of_rank = from + buffers.sizes[r];
+        const auto left = [&] { return std::size_t(end_of_rank - from); };
         std::uint64_t listed = 0;
         if (buffers.sizes[r] < 16) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
         std::memcpy(&buffers.busy[r], from, 8);
         std::memcpy(&listed, from + 8, 8);
-        if (listed > chunks || buffers.sizes[r] < 16 + (4 + summary_bytes) * listed)
+        from += 16;
+        if (listed > chunks || left() / block_head_bytes < listed)
             throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
         std::vector<std::uint32_t>& list = buffers.lists[r];
-        list.resize(static_cast<std::size_t>(listed));
-        if (listed > 0) std::memcpy(list.data(), from + 16, 4 * list.size());
-        from += 16 + 4 * list.size();
-        buffers.traced[r] = list.size();
-        std::size_t paths = 0;
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            const std::uint32_t c = list[i];
-            if (c >= chunks || (i > 0 && c <= list[i - 1]))
+        list.clear();
+        buffers.traced[r] = static_cast<std::size_t>(listed);
+        // Its blocks: each chunk's index, summary and outcomes (the outcomes stay where they are
+        // until the take loop needs them: fill_outcomes), and its records when they come along.
+        for (std::uint64_t i = 0; i < listed; ++i) {
+            std::uint32_t head[2] = {};
+            if (left() < block_head_bytes) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
+            std::memcpy(head, from, 8);
+            const std::uint32_t c = head[0];
+            if (c >= chunks || head[1] != 0 || (!list.empty() && c <= list.back()))
                 throw std::runtime_error("photon::emit_photons: a process listed its chunks out of order");
             if (owner[c] != ranks)
                 throw std::runtime_error("photon::emit_photons: chunk " + std::to_string(c) + " of a batch was traced by processes " +
                                          std::to_string(owner[c]) + " and " + std::to_string(r));
             owner[c] = r;
-            paths += index_of(std::size_t(c) + 1) - index_of(c);
-        }
-        if (r == rank) {
-            for (std::size_t i = 0; i < list.size() && !counts.empty(); ++i) counts[list[i]] = kept[list[i]].size();
-            from = end_of_rank;
-            continue;
-        }
-        if (std::size_t(end_of_rank - from) < summary_bytes * list.size() + 4 * paths ||
-            (at_root && std::size_t(end_of_rank - from) != summary_bytes * list.size() + 4 * paths))
-            throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
-        // The summaries give each chunk's tally and record count; its outcomes stay where they
-        // are until the take loop needs them (fill_outcomes).
-        for (const std::uint32_t c : list) {
-            const std::size_t n = index_of(std::size_t(c) + 1) - index_of(c);
-            buffers.records_of[c] = static_cast<std::size_t>(read_summary(from, n, tallies[c]));
-            if (at_root) counts[c] = buffers.records_of[c]; // process 0: read by the records' message below, then cleared
-            from += summary_bytes;
-        }
-        for (const std::uint32_t c : list) {
-            buffers.outcomes_at[c] = static_cast<std::size_t>(from - all);
-            from += 4 * (index_of(std::size_t(c) + 1) - index_of(c));
-        }
-        if (at_root) continue;
-        for (const std::uint32_t c : list) {
-            const std::size_t records = buffers.records_of[c];
-            if (std::size_t(end_of_rank - from) / sizeof(Record) < records)
+            list.push_back(c);
+            const std::size_t paths = index_of(std::size_t(c) + 1) - index_of(c);
+            pass_stats summary;
+            const std::uint64_t records = read_summary(from + 8, paths, summary);
+            from += block_head_bytes;
+            if (left() / 4 < paths) throw std::runtime_error("photon::emit_photons: a process sent too few bytes");
+            const std::size_t outcomes_at = std::size_t(from - all);
+            from += 4 * paths;
+            if (r == rank) { // its own chunk: what it sent is what it has
+                if (!counts.empty()) counts[c] = kept[c].size();
+                if (!at_root) from += kept[c].size() * sizeof(Record);
+                continue;
+            }
+            tallies[c] = summary;
+            buffers.records_of[c] = static_cast<std::size_t>(records);
+            buffers.outcomes_at[c] = outcomes_at;
+            if (at_root) {
+                counts[c] = buffers.records_of[c]; // process 0: read by the records' message below, then cleared
+                continue;
+            }
+            if (left() / sizeof(Record) < records)
                 throw std::runtime_error("photon::emit_photons: a process sent too few record bytes");
-            kept[c].resize(records);
-            if (records > 0) std::memcpy(kept[c].data(), from, records * sizeof(Record));
-            from += records * sizeof(Record);
+            kept[c].resize(buffers.records_of[c]);
+            if (records > 0) std::memcpy(kept[c].data(), from, kept[c].size() * sizeof(Record));
+            from += kept[c].size() * sizeof(Record);
         }
         if (from != end_of_rank) throw std::runtime_error("photon::emit_photons: a process sent extra bytes");
     }
