@@ -335,9 +335,10 @@ private:
 };
 
 /// thread_exchange that also hands out the batches, from one atomic counter (an
-/// `sppm_claiming_exchange`); rank k sleeps k ms before each draw (a batch of 1000 photons takes
-/// ~0.5 ms here), so the ranks are handed different numbers of batches, as ranks on machines of
-/// different speeds are.
+/// `sppm_claiming_exchange`); every rank but rank 0 comes free only once rank 0 has drawn every
+/// batch of the iteration (it waits for the counter before its first draw), as a rank far slower
+/// than the others would: so rank 0 traces every batch, whatever the build's speed (sleeps of a few
+/// ms a draw were not enough under the sanitizers, where a batch takes ~10 times as long).
 class ticketed_thread_exchange : public thread_exchange {
 public:
     struct take {
@@ -345,22 +346,25 @@ public:
         std::uint64_t operator()() const { return counter->fetch_add(1); }
     };
     ticketed_thread_exchange(hall& h, unsigned rank, std::atomic<std::uint64_t>& counter)
-        : thread_exchange(h, rank), rank_(rank), tickets_(unsigned(h.slots.size()), take{&counter}) {}
+        : thread_exchange(h, rank), rank_(rank), counter_(&counter), tickets_(unsigned(h.slots.size()), take{&counter}) {}
     [[nodiscard]] std::size_t claim_batch(std::size_t batches) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(rank_));
+        while (rank_ > 0 && counter_->load() < tickets_.base() + batches)
+            std::this_thread::sleep_for(std::chrono::microseconds(100));
         return tickets_(batches);
     }
 
 private:
     unsigned rank_;
+    std::atomic<std::uint64_t>* counter_;
     sppm_batch_tickets<take> tickets_;
 };
 
 } // namespace
 
 // The batches handed out from a shared counter, as photon-render-mpi hands them out: the ranks
-// take different numbers of batches (rank 0, never sleeping, takes the most), and every rank ends
-// with the one-process image.
+// take different numbers of batches (rank 0, the only one free while batches are left, takes them
+// all; a fixed split would give each rank its share), and every rank ends with the one-process
+// image.
 TEST_CASE("sppm sharded: batches handed out as ranks come free give the one-process bits", "[render][sppm][shard]") {
     static_assert(sppm_claiming_exchange<ticketed_thread_exchange>, "the test's exchange must hand out batches");
     static_assert(!sppm_claiming_exchange<thread_exchange>, "a plain exchange must take the fixed shares");
@@ -391,7 +395,7 @@ TEST_CASE("sppm sharded: batches handed out as ranks come free give the one-proc
             all += traced[k];
         }
         CHECK(all == iterations * options().photons_per_iteration);
-        CHECK(traced[0] > traced[ranks - 1]); // handed out, not the fixed shares (equal within a batch)
+        CHECK(traced[0] == all); // handed out as the ranks came free, not the fixed shares
         CHECK(counter.load() == iterations * (10 + ranks)); // 10 batches and a closing ticket a rank
     }
 }

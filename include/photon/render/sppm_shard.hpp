@@ -66,6 +66,8 @@ public:
     /// The next batch of this iteration's `batches` for this process, or `batches` when none is
     /// left (this process's closing ticket: it draws no more this iteration).
     [[nodiscard]] std::size_t operator()(std::size_t batches) { return rounds_.item(take_(), batches); }
+    /// The first ticket of the current iteration.
+    [[nodiscard]] std::uint64_t base() const noexcept { return rounds_.base(); }
 
 private:
     ticket_rounds rounds_;
