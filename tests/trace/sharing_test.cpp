@@ -250,18 +250,20 @@ struct slow_when {
     bool slow;
     template <class Hit, class Rng, class Sink>
     photon::event_step at_event(const photon::path_event<Hit>& e, Rng& rng, Sink& out) const {
-        if (slow) std::this_thread::sleep_for(std::chrono::microseconds(20));
+        if (slow) std::this_thread::sleep_for(std::chrono::microseconds(100));
         return rule.at_event(e, rng, out);
     }
 };
 
 } // namespace
 
-// Chunks claimed as the processes come free: a process that is slow (rank 1 sleeps at every event,
-// so a chunk takes it ~500 times as long as rank 0) claims fewer chunks, and the pass is still
-// the one-process pass bit for bit. Rejects a hand-out that ignores speed (a fixed split would
-// give rank 1 half the chunks: draws equal within one a batch) and a merge that depends on who
-// traced what.
+// Chunks claimed as the processes come free: a process that is slow (rank 1 sleeps 100 us at every
+// event, so a chunk of 512 paths takes it ~0.1 s, against ~0.1 ms for rank 0 here and ~1 ms under
+// the sanitizers) claims fewer chunks, and the pass is still the one-process pass bit for bit.
+// Rejects a hand-out that ignores speed (a fixed split would give rank 1 half of the 32 chunks:
+// draws equal within one) and a merge that depends on who traced what; it would take rank 0
+// slowed down ~25 times more than rank 1's sleeps for rank 1 to reach 6 chunks and the check to
+// fail.
 TEST_CASE("chunks handed out as processes come free: a slow process traces fewer, the same bits", "[emission][sharing]") {
     const scene_t& s = airball();
     using tracer_t = photon::photon_tracer<scene_t, photon::spec_bundle>;
