@@ -190,9 +190,10 @@ TEST_CASE("Jensen's maps shared by 2 and 3 processes are one process's deposits"
     const auto caustic = alone_tracer.shoot_caustic(3000);
     const auto global = alone_tracer.shoot_global(5000);
     REQUIRE(global.deposits.size() == 5000);
+    for (const tickets mode : {tickets::none, tickets::shared})
     for (const unsigned ranks : {2u, 3u}) {
-        INFO(ranks << " ranks, seed 9");
-        photon::test::memory_group group(ranks, 1);
+        INFO(ranks << " ranks, seed 9, chunks " << (mode == tickets::shared ? "claimed" : "split"));
+        photon::test::memory_group group(ranks, 1, mode);
         std::vector<photon::jensen_result> c(ranks), g(ranks);
         const auto errors = group.run([&](unsigned r) {
             const photon::jensen_tracer tracer(s, {.seed = 9, .threads = 1, .sharing = &group.at(r)});
