@@ -1,7 +1,8 @@
 // mpi-bench: the sharded photon pass's scaling, and this machine's MPI latency and bandwidth.
 //   mpirun -n 2 mpi-bench [--scene FILE] [--caustic N] [--global N] [--repeats K] [--threads T] [--cold-heap]
 // Runs under exactly 2 ranks, in one run, interleaved (baseline, ceiling, then the four shared
-// passes, baseline, ...: a change of load on a shared machine falls on all alike):
+// passes in turns, starting one later each repeat; baseline, ...: a change of load on a shared
+// machine falls on all alike):
 // - baseline: rank 0 alone traces photon-shoot's keyed pass (spec bundle, N caustic + N global)
 //   with no sharing (the one-process code path) while rank 1 waits without spinning;
 // - the ceiling: both ranks trace the baseline's whole pass at once, sharing nothing (2 x the
@@ -194,7 +195,9 @@ int main(int argc, char** argv) {
             MPI_Barrier(MPI_COMM_WORLD);
             pair_wall.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
         }
-        for (shared_series& run : shared) {
+        // The four in turns, starting one later each repeat: none always runs first.
+        for (std::size_t k = 0; k < shared.size(); ++k) {
+            shared_series& run = shared[(k + r) % shared.size()];
             exchange.keep_records_at_root(run.at_root);
             exchange.hand_out_chunks(run.hand_out);
             const std::uint64_t bytes = exchange.bytes_sent(), rounds = exchange.rounds(), draws = exchange.draws();
