@@ -327,8 +327,8 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                 const photon::sppm_profile& pr = renderer.profile();
                 const double mine[7] = {pr.camera.cpu, pr.grid.cpu, pr.photons.cpu, pr.merge.cpu, pr.update.cpu,
                                         sent.camera_wait, sent.photon_wait};
-                const auto got = exchange.all_gather(std::as_bytes(std::span(mine)));
-                stages.assign(got.begin(), got.end());
+                for (const auto part : exchange.all_gather(std::as_bytes(std::span(mine))))
+                    stages.emplace_back(part.begin(), part.end());
             }
             if (done > 0 && written != done && processes.root()) write_image(renderer.image(), stops_used);
             processes.check(); // under MPI: a rank that failed meets the others here (none is left waiting)

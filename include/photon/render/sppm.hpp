@@ -200,7 +200,7 @@ public:
     /// Sharded step 2: every share's camera bytes, in rank order (they must cover the rows in
     /// order; this process's own part is checked, not read: `trace_camera` kept it): sets the other
     /// pixels' visible points (without beta: only their owner uses it) and radii, builds the hash grid.
-    void take_camera(std::span<const std::vector<std::byte>> parts)
+    void take_camera(sppm_parts parts)
         requires scene_with_materials<Scene>
     {
         if (!camera_traced_) throw std::logic_error("sppm: take_camera before trace_camera");
@@ -310,7 +310,7 @@ public:
     /// Sharded step 4: every share's photon bytes, in rank order: this process's section of each,
     /// merged in that (batch) order into its own pixels' Phi and M, then the per-pixel update (the
     /// other pixels' M stays 0: they are their owners'); the iteration is done.
-    void take_photons(std::span<const std::vector<std::byte>> parts) {
+    void take_photons(sppm_parts parts) {
         if (!camera_taken_) throw std::logic_error("sppm: take_photons before take_camera");
         const std::vector<std::size_t> bounds = owner_bounds();
         const std::size_t batches = batch_count();
@@ -356,7 +356,7 @@ public:
 
     /// Sharded: every process's `own_state`, in rank order: afterwards this process holds every
     /// pixel's state, the one-process state (for `image`, `radii`, `counts`).
-    void take_state(std::span<const std::vector<std::byte>> parts) {
+    void take_state(sppm_parts parts) {
         std::size_t at = 0;
         for (std::size_t r = 0; r < parts.size(); ++r) {
             wire_reader in(parts[r], "state part " + std::to_string(r));
@@ -372,6 +372,22 @@ public:
             at += count;
         }
         if (at != radius_.size()) throw std::runtime_error("sppm: the state parts do not cover the film");
+    }
+
+    /// The sharded steps on parts held as vectors (each a copy the caller keeps).
+    void take_camera(std::span<const std::vector<std::byte>> parts)
+        requires scene_with_materials<Scene>
+    {
+        const auto views = part_views(parts);
+        take_camera(sppm_parts(views));
+    }
+    void take_photons(std::span<const std::vector<std::byte>> parts) {
+        const auto views = part_views(parts);
+        take_photons(sppm_parts(views));
+    }
+    void take_state(std::span<const std::vector<std::byte>> parts) {
+        const auto views = part_views(parts);
+        take_state(sppm_parts(views));
     }
 
     /// Iterations run so far.

@@ -39,7 +39,8 @@ namespace photon {
 template <class E>
 concept sppm_exchange = requires(E& e, const E& ce, std::span<const std::byte> mine) {
     { ce.share() } -> std::same_as<sppm_share>;
-    { e.all_gather(mine) } -> std::convertible_to<std::span<const std::vector<std::byte>>>;
+    requires std::convertible_to<decltype(e.all_gather(mine)), sppm_parts> ||
+                 std::convertible_to<decltype(e.all_gather(mine)), std::span<const std::vector<std::byte>>>;
 };
 
 /// An exchange that also hands out each iteration's photon batches (see the file comment):
@@ -79,7 +80,9 @@ private:
 /// `batch_sharing::all_gather`, `mpi::process_group::all_gather` and the example programs'
 /// cluster. Its buffers are kept from one call to the next: a round allocates nothing once the
 /// first rounds have grown them (fresh megabyte-sized parts each round cost ~1.7 ms a round in page
-/// faults on this machine, more than the all-gather itself; docs/performance.md).
+/// faults on this machine, more than the all-gather itself; docs/performance.md), and the parts it
+/// returns are views into the gathered bytes (copying them out took a rank ~0.6 ms a photon round
+/// of 2 x 1.3 MB).
 template <class Gather>
 class concatenating_exchange {
 public:
@@ -89,14 +92,15 @@ public:
     /// This process's place.
     [[nodiscard]] sppm_share share() const noexcept { return share_; }
 
-    /// Collective: every process's bytes, in rank order (valid until the next call).
-    [[nodiscard]] std::span<const std::vector<std::byte>> all_gather(std::span<const std::byte> mine) {
+    /// Collective: every process's bytes, in rank order, as views into the gathered buffer (valid
+    /// until the next call: no part is copied).
+    [[nodiscard]] sppm_parts all_gather(std::span<const std::byte> mine) {
         gather_(mine, all_, sizes_);
         parts_.resize(sizes_.size());
         std::size_t at = 0;
         for (std::size_t r = 0; r < sizes_.size(); ++r) {
             if (sizes_[r] > all_.size() - at) throw std::runtime_error("sppm: the gathered sizes exceed the bytes");
-            parts_[r].assign(all_.begin() + std::ptrdiff_t(at), all_.begin() + std::ptrdiff_t(at + sizes_[r]));
+            parts_[r] = std::span<const std::byte>(all_.data() + at, sizes_[r]);
             at += sizes_[r];
         }
         return parts_;
@@ -107,7 +111,7 @@ private:
     Gather gather_;
     std::vector<std::byte> all_;
     std::vector<std::size_t> sizes_;
-    std::vector<std::vector<std::byte>> parts_;
+    std::vector<std::span<const std::byte>> parts_;
 };
 
 /// A `concatenating_exchange` that also hands out the photon batches, by `sppm_batch_tickets` over

@@ -50,6 +50,15 @@ struct sppm_share {
     return {share_begin(n, s.rank, ranks), share_begin(n, s.rank + 1, ranks)};
 }
 
+/// Every process's bytes of one round, in rank order, as views (into the exchange's buffer: no
+/// copy a part); what the sharded steps read.
+using sppm_parts = std::span<const std::span<const std::byte>>;
+
+/// Views of parts held as vectors (a caller with its own copies, as the tests).
+[[nodiscard]] inline std::vector<std::span<const std::byte>> part_views(std::span<const std::vector<std::byte>> parts) {
+    return {parts.begin(), parts.end()};
+}
+
 /// The material index of a pixel without a visible point.
 inline constexpr std::uint32_t no_point = 0xffff'ffffu;
 
