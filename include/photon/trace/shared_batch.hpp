@@ -279,6 +279,8 @@ void trace_shared(batch_sharing& sharing, std::size_t chunks, std::size_t chunk,
             from += 4 * paths;
             if (r == rank) { // its own chunk: what it sent is what it has
                 if (!counts.empty()) counts[c] = kept[c].size();
+                if (records != kept[c].size() || (!at_root && left() / sizeof(Record) < records))
+                    throw std::runtime_error("photon::emit_photons: this process's own part came back changed");
                 if (!at_root) from += kept[c].size() * sizeof(Record);
                 continue;
             }
