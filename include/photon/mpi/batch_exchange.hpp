@@ -2,7 +2,9 @@
 /// \file
 /// `photon::mpi::batch_exchange`: the `batch_sharing` of MPI ranks (trace/batch_sharing.hpp). The
 /// ranks claim each batch's chunks as they come free, by tickets from a `shared_counter` at rank 0
-/// (a draw is ~0.4-1 us here, a chunk of 512 photons ~50-100 us of tracing); then each
+/// (a draw is ~0.4-1 us here, a chunk of 512 photons ~50-100 us of tracing; where the MPI serves
+/// a draw only when rank 0 enters MPI, shared_counter.hpp, a draw waits at most for rank 0's
+/// current chunk or its take between batches); then each
 /// batch's bytes go to every rank (allgather: every rank then has every record, so every rank can
 /// build the same photon maps), or, with `keep_records_at_root(true)` (photon-shoot, which writes
 /// from rank 0), the outcomes to every rank and the records to rank 0 only (a gather). It counts the bytes
