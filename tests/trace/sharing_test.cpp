@@ -15,6 +15,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -36,12 +37,21 @@ using photon::test::rare_records;
 using photon::test::record_every_hit;
 using photon::test::tickets;
 
-/// Throws at the first event of every path when `fail` is set (the failing process).
+/// Throws at the first event of every path when `fail` is set (the failing process). The other
+/// processes' paths wait at their events until the failing process has traced one: with chunks
+/// claimed as the processes come free, a fast process could otherwise claim every chunk of every
+/// batch (it did once in CI, under load), and the failing one would trace nothing and never throw.
+/// A batch has 8 chunks here, so the failing process always finds one while the others wait.
 struct throws_when {
     bool fail;
+    std::atomic<bool>* failed_once;
     template <class Hit, class Rng, class Sink>
     photon::event_step at_event(const photon::path_event<Hit>&, Rng&, Sink&) const {
-        if (fail) throw std::domain_error("injected failure on this rank");
+        if (fail) {
+            failed_once->store(true);
+            throw std::domain_error("injected failure on this rank");
+        }
+        while (!failed_once->load()) std::this_thread::sleep_for(std::chrono::microseconds(50));
         return photon::event_step::stop(photon::path_end::absorbed);
     }
 };
@@ -217,11 +227,12 @@ TEST_CASE("a process that throws makes every process throw its message", "[emiss
         for (unsigned bad = 0; bad < ranks; ++bad) {
             INFO(ranks << " ranks, rank " << bad << " throws, chunks " << (mode == tickets::shared ? "claimed" : "split"));
             photon::test::memory_group group(ranks, 1, mode);
+            std::atomic<bool> failed_once{false};
             const auto errors = group.run([&](unsigned r) {
                 photon::photon_tracer<scene_t> tracer(
                     s, {.threads = 1, .streams = photon::stream_mode::keyed, .sharing = &group.at(r)});
                 (void)tracer.template trace_pass<photon::photon_t>(
-                    photon::photon_kind::global, 1000, throws_when{r == bad},
+                    photon::photon_kind::global, 1000, throws_when{r == bad, &failed_once},
                     [](std::size_t, std::vector<photon::photon_t>&, std::uint64_t) {});
             });
             for (unsigned r = 0; r < ranks; ++r) {
