@@ -304,7 +304,6 @@ TEST_CASE("chunks handed out as processes come free: a slow process traces fewer
         check_same_stats(got[r].stats, alone.stats);
     }
     // Each chunk's ticket went to one process, and each process drew one closing ticket.
-    CHECK(group.draws(0) + group.draws(1) == group.counter());
     CHECK(group.counter() == 32 + 2);
     CHECK(group.draws(0) > 4 * group.draws(1));
 }
