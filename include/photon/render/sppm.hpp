@@ -170,8 +170,9 @@ public:
 
     /// Sharded step 1: the camera pass over this share's rows, which this process owns (it alone
     /// merges and updates their pixels): their visible points, Ld and beta kept here, and returned as
-    /// the bytes the other processes need for their photons (sppm_wire.hpp: no beta, no Ld, the radius).
-    [[nodiscard]] std::vector<std::byte> trace_camera(sppm_share share)
+    /// the bytes the other processes need for their photons (sppm_wire.hpp: no beta, no Ld, the
+    /// radius); the bytes are the renderer's, valid until its next `trace_camera`.
+    [[nodiscard]] const std::vector<std::byte>& trace_camera(sppm_share share)
         requires scene_with_materials<Scene>
     {
         const auto [row0, row1] = share_range(std::size_t(view_.height), share);
@@ -183,7 +184,7 @@ public:
         camera_traced_ = true;
         camera_taken_ = false;
         const material* base = scene_->materials().data();
-        wire_writer out;
+        wire_writer out(std::move(camera_bytes_)); // last iteration's memory
         out.reserve(16 + count * camera_wire_bytes);
         out.put(std::uint64_t(first));
         out.put(std::uint64_t(count));
@@ -194,7 +195,8 @@ public:
             for (const dvec3& v : {vp.position, vp.normal, vp.wo}) out.put(v);
             out.put(radius_[p]);
         }
-        return out.take();
+        camera_bytes_ = out.take();
+        return camera_bytes_;
     }
 
     /// Sharded step 2: every share's camera bytes, in rank order (they must cover the rows in
@@ -247,8 +249,9 @@ public:
 
     /// Sharded step 3: this share's contiguous photon batches traced into splat logs, as bytes:
     /// the batches, then one section per owning process, in rank order (sppm_wire.hpp; after
-    /// `take_camera` of this iteration).
-    [[nodiscard]] std::vector<std::byte> trace_photons(sppm_share share) {
+    /// `take_camera` of this iteration); the bytes are the renderer's, valid until its next
+    /// `trace_photons`.
+    [[nodiscard]] const std::vector<std::byte>& trace_photons(sppm_share share) {
         const auto [b0, b1] = share_range(batch_count(), share);
         std::size_t next = b0;
         return trace_photons(share, [&](std::size_t batches) { return next < b1 ? next++ : batches; });
@@ -262,7 +265,7 @@ public:
     /// and after it has returned B it is not called again this iteration: each process makes
     /// exactly one closing call an iteration (`sppm_batch_tickets` counts on it).
     template <class Claim>
-    [[nodiscard]] std::vector<std::byte> trace_photons(sppm_share share, Claim&& claim) {
+    [[nodiscard]] const std::vector<std::byte>& trace_photons(sppm_share share, Claim&& claim) {
         if (!camera_taken_) throw std::logic_error("sppm: trace_photons before take_camera");
         if (share.rank != share_.rank || share.ranks != share_.ranks)
             throw std::logic_error("sppm: trace_photons with another share than trace_camera's");
@@ -273,6 +276,11 @@ public:
         // iterations, cleared as traced, as photon_pass's are) hold this process's splats only.
         std::vector<std::uint32_t> mine, slot_of; // the batches in claim order; batch b's log (when mine)
         std::vector<char> claimed(batches, 0);
+        const std::vector<std::size_t> bounds = owner_bounds();
+        if (shard_bounds_ != bounds) { // the logs are split by owner: made again for other owners
+            shard_logs_.clear();
+            shard_bounds_ = bounds;
+        }
         // A wave: 2 batches a thread (1 on one thread, which needs no wave to keep it busy): the
         // last wave's batches are what another process may wait for at the round's end.
         const std::size_t wave = threads() == 1 ? 1 : 2 * std::size_t(threads());
@@ -289,9 +297,9 @@ public:
                     claimed[b] = 1;
                     mine.push_back(std::uint32_t(b));
                 }
-                if (shard_logs_.size() < mine.size()) shard_logs_.resize(mine.size());
+                if (shard_logs_.size() < mine.size()) shard_logs_.resize(mine.size(), sppm_owner_log(bounds));
                 trace_batches(key, start, mine.size() - start, [&](std::size_t j) { return std::size_t(mine[start + j]); },
-                              [&](std::size_t j) -> std::vector<sppm_splat>& { return shard_logs_[start + j]; });
+                              [&](std::size_t j) -> sppm_owner_log& { return shard_logs_[start + j]; });
             }
         });
         slot_of.assign(batches, 0);
@@ -302,9 +310,10 @@ public:
                        std::size_t(mine[k]) * options_.batch_size;
         }
         std::sort(mine.begin(), mine.end()); // the part lists them in batch order (a counter's are already)
-        return encode_splats(std::span<const std::uint32_t>(mine),
-                             [&](std::uint32_t b) -> const std::vector<sppm_splat>& { return shard_logs_[slot_of[b]]; },
-                             owner_bounds());
+        encode_splats(std::span<const std::uint32_t>(mine),
+                      [&](std::uint32_t b) -> const sppm_owner_log& { return shard_logs_[slot_of[b]]; }, bounds,
+                      photon_bytes_);
+        return photon_bytes_;
     }
 
     /// Sharded step 4: every share's photon bytes, in rank order: this process's section of each,
@@ -314,14 +323,15 @@ public:
         if (!camera_taken_) throw std::logic_error("sppm: take_photons before take_camera");
         const std::vector<std::size_t> bounds = owner_bounds();
         const std::size_t batches = batch_count();
-        std::vector<sppm_decoded_part> decoded(parts.size());
+        std::vector<sppm_decoded_part>& decoded = decoded_; // last iteration's memory
+        decoded.resize(parts.size());
         timed(profile_.merge, [&] {
             parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
                 for (std::size_t r = begin; r < end; ++r)
-                    decoded[r] = decode_splats(parts[r], bounds, share_.rank, batches, "photon part " + std::to_string(r));
+                    decode_splats(parts[r], bounds, share_.rank, batches, "photon part " + std::to_string(r), decoded[r]);
             });
             // Every batch in exactly one part; merged in batch order, as one process merges them.
-            std::vector<std::span<const sppm_splat>> logs(batches);
+            std::vector<std::span<const std::byte>> logs(batches);
             std::vector<char> seen(batches, 0);
             for (std::size_t r = 0; r < decoded.size(); ++r)
                 for (const sppm_batch_splats& b : decoded[r].batches) {
@@ -509,22 +519,24 @@ private:
         ++done_;
     }
 
-    /// The fixed-order merge of whole logs (the sharded parts): the logs in order, each in photon
-    /// order, into Phi and M. Thread t of T takes the pixels [n t / T, n (t + 1) / T) and skips the
-    /// others' splats.
-    void merge(std::span<const std::span<const sppm_splat>> logs) {
+    /// The fixed-order merge of whole logs as the sharded parts hold them (wire splats, their
+    /// pixels checked by `decode_splats`): the logs in order, each in photon order, into Phi and M.
+    /// Thread t of T takes the pixels [n t / T, n (t + 1) / T) and skips the others' splats.
+    void merge(std::span<const std::span<const std::byte>> logs) {
         std::size_t splats = 0;
-        for (const auto& log : logs) splats += log.size();
+        for (const auto& log : logs) splats += log.size() / splat_wire_bytes;
         const unsigned t_count = splats < 8192 ? 1u : threads(); // a small merge is not worth the threads
         parallel_for(t_count, t_count, 1, [&](std::size_t t0, std::size_t t1) {
             const auto [lo, hi] = share_range(phi_.size(), sppm_share{unsigned(t0), t_count});
             (void)t1;
             for (const auto& log : logs)
-                for (const sppm_splat& s : log)
-                    if (s.pixel >= lo && s.pixel < hi) {
-                        phi_[s.pixel] += s.value;
-                        ++m_[s.pixel];
+                for (std::size_t at = 0; at < log.size(); at += splat_wire_bytes) {
+                    const std::uint32_t pixel = wire_splat::pixel_at(log.data() + at);
+                    if (pixel >= lo && pixel < hi) {
+                        phi_[pixel] += wire_splat::value_at(log.data() + at);
+                        ++m_[pixel];
                     }
+                }
         });
     }
 
@@ -678,7 +690,13 @@ private:
     std::vector<splat_point> splat_points_; // what the photons' splats read of the visible points
     hash_grid grid_;
     std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
-    std::vector<std::vector<sppm_splat>> shard_logs_; // trace_photons' logs, one a batch traced, kept the same way
+    std::vector<sppm_owner_log> shard_logs_;  // trace_photons' logs, one a batch traced, kept the same way
+    std::vector<std::size_t> shard_bounds_; // the owners' pixels the logs are split by
+    // The sharded steps' bytes, kept between iterations as the logs are (fresh megabyte buffers
+    // cost their page faults every iteration): this process's camera and photon parts, and its
+    // sections of every photon part, decoded.
+    std::vector<std::byte> camera_bytes_, photon_bytes_;
+    std::vector<sppm_decoded_part> decoded_;
     sppm_profile profile_;
 };
 

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace photon {
@@ -51,9 +52,10 @@ struct sppm_splat {
 };
 
 /// A batch's splat log cut into pixel ranges: part t of T holds, in photon order, the splats of the
-/// pixels [share_begin(n, t, T), share_begin(n, t + 1, T)), so T threads can each add one part of
-/// every log, in batch order: each pixel gets its splats in photon order, and no thread reads
-/// another's splats. A `record_sink<sppm_splat>`.
+/// pixels [share_begin(n, t, T), share_begin(n, t + 1, T)) (or of given bounds), so T threads (or
+/// the owners of a sharded run's pixels) can each take one part of every log, in batch order: each
+/// pixel gets its splats in photon order, and no thread reads another's splats. A
+/// `record_sink<sppm_splat>`.
 class sppm_split_log {
 public:
     /// An empty log (one part, no pixels).
@@ -61,6 +63,12 @@ public:
     /// An empty log of `pixels` pixels in `parts` ranges (at least 1).
     sppm_split_log(std::size_t pixels, unsigned parts) : parts_(std::max(1u, parts)), bounds_(parts_.size() + 1) {
         for (std::size_t t = 0; t < bounds_.size(); ++t) bounds_[t] = share_begin(pixels, unsigned(t), unsigned(parts_.size()));
+    }
+    /// An empty log whose part t holds the pixels [bounds[t], bounds[t + 1]) (increasing; at least
+    /// two bounds, else one part; a pixel past the last bound goes to the last part).
+    explicit sppm_split_log(std::vector<std::size_t> bounds)
+        : parts_(std::max<std::size_t>(bounds.size(), 2) - 1), bounds_(std::move(bounds)) {
+        if (bounds_.size() < 2) bounds_.assign(2, 0);
     }
     /// Appends a splat to its pixel's part.
     void push_back(const sppm_splat& s) {

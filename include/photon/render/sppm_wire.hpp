@@ -65,6 +65,13 @@ inline constexpr std::uint32_t no_point = 0xffff'ffffu;
 /// Appends fixed-width values to a byte buffer.
 class wire_writer {
 public:
+    /// A writer of a new buffer.
+    wire_writer() = default;
+    /// A writer that starts empty in `reuse`'s memory (its bytes dropped, its capacity kept): a
+    /// caller that writes a part every round hands the last round's buffer back, so the pages are
+    /// not faulted in afresh.
+    explicit wire_writer(std::vector<std::byte> reuse) noexcept : bytes_(std::move(reuse)) { bytes_.clear(); }
+
     /// Appends the bytes of a trivially copyable value.
     template <class T>
     void put(const T& value) {
@@ -112,6 +119,13 @@ public:
         need(n);
         at_ += n;
     }
+    /// The next `n` bytes, as a view.
+    [[nodiscard]] std::span<const std::byte> view(std::size_t n) {
+        need(n);
+        const auto v = bytes_.subspan(at_, n);
+        at_ += n;
+        return v;
+    }
     /// Throws unless every byte was read.
     void finish() const {
         if (at_ != bytes_.size()) fail(std::to_string(bytes_.size() - at_) + " bytes left over");
@@ -137,86 +151,100 @@ inline constexpr std::size_t camera_wire_bytes = sizeof(std::uint32_t) + 10 * si
 /// Bytes a pixel takes in a state part.
 inline constexpr std::size_t state_wire_bytes = 8 * sizeof(double);
 
-/// One batch's splats, as a photon part's section holds them for its owner.
+/// Reading a splat as a photon part holds it (28 bytes from `at`, no padding: the pixel, then f Phi).
+struct wire_splat {
+    /// The pixel.
+    [[nodiscard]] static std::uint32_t pixel_at(const std::byte* at) noexcept {
+        std::uint32_t pixel;
+        std::memcpy(&pixel, at, sizeof pixel);
+        return pixel;
+    }
+    /// f Phi.
+    [[nodiscard]] static dvec3 value_at(const std::byte* at) noexcept {
+        double v[3];
+        std::memcpy(v, at + sizeof(std::uint32_t), sizeof v);
+        return {v[0], v[1], v[2]};
+    }
+};
+
+/// A batch's log in a sharded iteration: split by owner (see `encode_splats`). A type of its own,
+/// so that the photon walk into it is a function of its own too: sharing one with `photon_pass`'s
+/// logs, the walk has two callers and g++ 12 no longer inlines it into either (3 % more
+/// instructions in a 2-rank SPPM run, callgrind).
+class sppm_owner_log : public sppm_split_log {
+public:
+    using sppm_split_log::sppm_split_log;
+};
+
+/// One batch's splats, as a photon part's section holds them for its owner: `splats.size() /
+/// splat_wire_bytes` wire splats (see `wire_splat`), in photon order.
 struct sppm_batch_splats {
     std::uint32_t batch = 0;            ///< the batch's index in its iteration
-    std::span<const sppm_splat> splats; ///< into the decoded part's `splats`
+    std::span<const std::byte> splats;  ///< into the part's bytes
 };
 
-/// What an owner reads of a photon part: its section, batch by batch. Move-only: the batches'
-/// spans point into `splats`, whose buffer a move keeps and a copy would not.
+/// What an owner reads of a photon part: its section, batch by batch (views into the part: the
+/// part's bytes must outlive it).
 struct sppm_decoded_part {
     std::vector<sppm_batch_splats> batches; ///< in increasing batch order
-    std::vector<sppm_splat> splats;         ///< the owner's splats of every batch, in order
-
-    sppm_decoded_part() = default;
-    sppm_decoded_part(const sppm_decoded_part&) = delete;
-    sppm_decoded_part& operator=(const sppm_decoded_part&) = delete;
-    sppm_decoded_part(sppm_decoded_part&&) noexcept = default;
-    sppm_decoded_part& operator=(sppm_decoded_part&&) noexcept = default;
-    ~sppm_decoded_part() = default;
 };
 
-/// The photon part of the splat logs of batches `batches` (strictly increasing; `log_of(b)`: batch
-/// b's splats in photon order) for owners whose pixels are [bounds[r], bounds[r + 1]) (see the
-/// file comment).
+/// The photon part of the logs of batches `batches` (strictly increasing; `log_of(b)`: batch b's
+/// `sppm_owner_log`, split by owner as it was traced: part r holds owner r's pixels [bounds[r],
+/// bounds[r + 1])) (see the file comment), written into `out` (resized to the part: its memory is
+/// reused, and every byte of the part is written, so none is cleared first). The logs keep
+/// `sppm_splat`s, converted here: logging the 28 wire bytes instead took 7.3 ns a splat against
+/// 2.1 (a loop of pushes on this machine), in the photon stage's inner loop.
 template <class LogOf>
-[[nodiscard]] std::vector<std::byte> encode_splats(std::span<const std::uint32_t> batches, LogOf&& log_of,
-                                                   std::span<const std::size_t> bounds) {
+void encode_splats(std::span<const std::uint32_t> batches, LogOf&& log_of, std::span<const std::size_t> bounds,
+                   std::vector<std::byte>& out) {
     const std::size_t owners = bounds.size() - 1, k = batches.size();
-    const auto owner = [&](const sppm_splat& s) {
-        return std::size_t(std::upper_bound(bounds.begin() + 1, bounds.end() - 1, std::size_t(s.pixel)) - (bounds.begin() + 1));
-    };
-    std::vector<std::uint64_t> count(owners * k, 0); // count[r * k + j]: owner r's splats of batch j
     std::size_t all = 0;
-    for (std::size_t j = 0; j < k; ++j)
-        for (const sppm_splat& s : log_of(batches[j])) {
-            ++count[owner(s) * k + j];
-            ++all;
-        }
-    // Each splat written straight into its place: the sections' offsets from their counts.
-    const std::size_t head = sizeof(std::uint64_t) + k * sizeof(std::uint32_t);
-    std::vector<std::byte> out(head + owners * k * sizeof(std::uint64_t) + all * splat_wire_bytes);
-    const std::uint64_t k64 = k;
-    std::memcpy(out.data(), &k64, sizeof k64);
-    if (k > 0) std::memcpy(out.data() + sizeof k64, batches.data(), k * sizeof(std::uint32_t));
-    std::vector<std::size_t> at(owners); // where owner r's next splat goes
-    std::size_t offset = head;
-    for (std::size_t r = 0; r < owners; ++r) {
-        std::size_t splats = 0;
-        for (std::size_t j = 0; j < k; ++j) splats += std::size_t(count[r * k + j]);
-        if (k > 0) std::memcpy(out.data() + offset, count.data() + r * k, k * sizeof(std::uint64_t));
-        at[r] = offset + k * sizeof(std::uint64_t);
-        offset = at[r] + splats * splat_wire_bytes;
+    for (std::size_t j = 0; j < k; ++j) {
+        const sppm_owner_log& log = log_of(batches[j]);
+        if (log.parts() != owners) throw std::logic_error("sppm: a photon log not split by owner");
+        all += log.size();
     }
-    for (std::size_t j = 0; j < k; ++j)
-        for (const sppm_splat& s : log_of(batches[j])) {
-            std::byte* to = out.data() + at[owner(s)];
-            std::memcpy(to, &s.pixel, sizeof s.pixel);
-            const double v[3] = {s.value.x, s.value.y, s.value.z};
-            std::memcpy(to + sizeof s.pixel, v, sizeof v);
-            at[owner(s)] += splat_wire_bytes;
+    const std::size_t head = sizeof(std::uint64_t) + k * sizeof(std::uint32_t);
+    out.resize(head + owners * k * sizeof(std::uint64_t) + all * splat_wire_bytes);
+    std::byte* at = out.data();
+    const auto put = [&at](const void* from, std::size_t n) {
+        if (n > 0) std::memcpy(at, from, n);
+        at += n;
+    };
+    const std::uint64_t k64 = k;
+    put(&k64, sizeof k64);
+    put(batches.data(), k * sizeof(std::uint32_t));
+    for (std::size_t r = 0; r < owners; ++r) {
+        for (std::size_t j = 0; j < k; ++j) {
+            const std::uint64_t count = log_of(batches[j]).part(r).size();
+            put(&count, sizeof count);
         }
-    return out;
+        for (std::size_t j = 0; j < k; ++j)
+            for (const sppm_splat& s : log_of(batches[j]).part(r)) {
+                const double v[3] = {s.value.x, s.value.y, s.value.z};
+                put(&s.pixel, sizeof s.pixel);
+                put(v, sizeof v);
+            }
+    }
 }
 
 /// Owner `rank`'s section of a photon part (the owners' pixel `bounds` as in `encode_splats`):
 /// its splats batch by batch, each pixel checked to be the owner's and each batch index below
 /// `batch_count`; the other sections are skipped (their sizes checked, so that the part ends where
-/// its last section does).
-[[nodiscard]] inline sppm_decoded_part decode_splats(std::span<const std::byte> part, std::span<const std::size_t> bounds,
-                                                      unsigned rank, std::size_t batch_count, const std::string& what) {
+/// its last section does), into `out` (its memory reused: an owner decodes a part every round).
+inline void decode_splats(std::span<const std::byte> part, std::span<const std::size_t> bounds, unsigned rank,
+                          std::size_t batch_count, const std::string& what, sppm_decoded_part& out) {
     wire_reader r(part, what);
     const auto k64 = r.get<std::uint64_t>();
     if (k64 > batch_count) r.fail("claims " + std::to_string(k64) + " batches of " + std::to_string(batch_count));
     const std::size_t k = std::size_t(k64);
-    sppm_decoded_part out;
     out.batches.resize(k);
     for (std::size_t j = 0; j < k; ++j) {
         const auto b = r.get<std::uint32_t>();
         if (b >= batch_count || (j > 0 && b <= out.batches[j - 1].batch))
             r.fail("batch " + std::to_string(b) + " out of order or range");
-        out.batches[j].batch = b;
+        out.batches[j] = {b, {}};
     }
     std::vector<std::uint64_t> counts(k);
     for (std::size_t owner = 0; owner + 1 < bounds.size(); ++owner) {
@@ -230,22 +258,19 @@ template <class LogOf>
             r.skip(std::size_t(splats) * splat_wire_bytes);
             continue;
         }
-        out.splats.resize(static_cast<std::size_t>(splats));
-        for (sppm_splat& s : out.splats) {
-            s.pixel = r.get<std::uint32_t>();
-            if (s.pixel < bounds[owner] || s.pixel >= bounds[owner + 1])
-                r.fail("pixel " + std::to_string(s.pixel) + " out of [" + std::to_string(bounds[owner]) + ", " +
+        const std::span<const std::byte> section = r.view(std::size_t(splats) * splat_wire_bytes);
+        // Every pixel the owner's: the merge adds them unchecked.
+        for (std::size_t at = 0; at < section.size(); at += splat_wire_bytes)
+            if (const std::uint32_t pixel = wire_splat::pixel_at(section.data() + at); pixel < bounds[owner] || pixel >= bounds[owner + 1])
+                r.fail("pixel " + std::to_string(pixel) + " out of [" + std::to_string(bounds[owner]) + ", " +
                        std::to_string(bounds[owner + 1]) + ")");
-            s.value = r.get_vec();
-        }
         std::size_t at = 0;
         for (std::size_t j = 0; j < k; ++j) {
-            out.batches[j].splats = std::span<const sppm_splat>(out.splats.data() + at, std::size_t(counts[j]));
-            at += std::size_t(counts[j]);
+            out.batches[j].splats = section.subspan(at, std::size_t(counts[j]) * splat_wire_bytes);
+            at += std::size_t(counts[j]) * splat_wire_bytes;
         }
     }
     r.finish();
-    return out;
 }
 
 } // namespace photon
