@@ -191,3 +191,22 @@ TEST_CASE("hash_grid: items 1e300 apart with radii of 1e-300 are each found, and
         REQUIRE(within == 1);
     }
 }
+
+TEST_CASE("hash_grid: items with denormal radii are candidates at their centres", "[render][hash_grid]") {
+    // The cell is 2 x 4.9e-324, whose inverse overflows to infinity. cell_of multiplies by that
+    // inverse (hash_grid.hpp): uncapped, an item's box corner -4.9e-324 from the lowest centre
+    // maps to -infinity, clamped to 2^53 cells below, and the build lists the item in 2^54 cells
+    // (it hung); 0 x infinity would be NaN. Capped at the largest double, the corners map to
+    // cells -1 and 0. (No point is covered: r^2 underflows to 0, so |x - c|^2 < r^2 holds
+    // nowhere; the candidates are tested.)
+    const double tiny = std::numeric_limits<double>::denorm_min();
+    const std::vector<dvec3> centres{dvec3(0.0), dvec3(1.0, 0.0, 0.0), dvec3(0.0, 2.0, -3.0)};
+    const std::vector<double> radii(centres.size(), tiny);
+    const hash_grid grid(centres, radii);
+    REQUIRE(grid.cell_size() == 2 * tiny);
+    for (std::uint32_t i = 0; i < centres.size(); ++i) {
+        INFO("item " << i);
+        const auto found = grid.candidates(centres[i]);
+        CHECK(std::count(found.begin(), found.end(), i) == 1);
+    }
+}

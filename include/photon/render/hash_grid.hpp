@@ -55,8 +55,8 @@ public:
     /// an SPPM iteration's grid allocates nothing once the first one has grown the arrays.
     void build(std::span<const dvec3> centres, std::span<const double> radii, unsigned threads = 1) {
         const std::size_t n = std::min(centres.size(), radii.size());
-        lo_ = hi_ = dvec3(0.0);
-        cell_ = 0.0;
+        lo_ = hi_ = qlo_ = qhi_ = dvec3(0.0);
+        cell_ = per_cell_ = 0.0;
         bits_ = 0;
         if (n >= std::numeric_limits<std::uint32_t>::max()) throw std::length_error("photon::hash_grid: 2^32 items or more");
         const std::size_t parts = std::min<std::size_t>(threads == 0 ? hardware_threads() : std::max(1u, threads),
@@ -161,7 +161,12 @@ private:
             cell_ = std::max(cell_, 2.0 * b.largest);
             any = true;
         }
-        return any;
+        if (!any) return false;
+        qlo_ = lo_ - dvec3(2 * cell_);
+        qhi_ = hi_ + dvec3(2 * cell_);
+        // A denormal cell's inverse is capped, so that a product is never 0 x infinity.
+        per_cell_ = std::min(1.0 / cell_, std::numeric_limits<double>::max());
+        return true;
     }
 
     /// Calls f(t) for t in [0, parts), on `parts` threads.
@@ -228,15 +233,28 @@ private:
         return is_finite(c) && std::isfinite(r) && r > 0.0;
     }
 
+    /// The cell of a finite point. Any function of x that never decreases as x grows (axis by axis)
+    /// would do, since the items and the queries meet the same one: an item lists the cells from
+    /// its box's low corner's to its high corner's, and a point in the box falls between them. So
+    /// the offset is multiplied by 1 / cell, not divided by the cell (the quotient's rounding does
+    /// not matter), and floored by a conversion, not by glm::floor, which the distribution's x86-64
+    /// baseline (no SSE4.1) emulates: a build of 19,200 items took 1.19 ms against 1.40, and
+    /// SPPM's grid stage 12 % less time (docs/performance.md, "Past one process").
     [[nodiscard]] std::array<std::int64_t, 3> cell_of(const dvec3& x) const noexcept {
         // Clamped a cell beyond the items' bounds: a far point maps to an edge cell, never overflows.
-        const dvec3 q = glm::clamp(x, lo_ - dvec3(2 * cell_), hi_ + dvec3(2 * cell_));
+        const dvec3 q = glm::clamp(x, qlo_, qhi_);
         // And at most 2^53 cells from lo_ (where doubles still count whole cells exactly): items
         // a 10^300 apart with radii of 10^-300 would divide to infinity, and converting that to an
         // integer is undefined. Both sides of a query meet the same clamp, so nothing is lost.
+        // (q - lo_ is finite and per_cell_ finite and > 0: the product is never NaN.)
         constexpr double most = 9007199254740992.0; // 2^53
-        const dvec3 g = glm::clamp(glm::floor((q - lo_) / cell_), dvec3(-most), dvec3(most));
-        return {std::int64_t(g.x), std::int64_t(g.y), std::int64_t(g.z)};
+        const dvec3 g = glm::clamp((q - lo_) * per_cell_, dvec3(-most), dvec3(most));
+        std::array<std::int64_t, 3> c;
+        for (glm::length_t a = 0; a < 3; ++a) {
+            const std::int64_t t = std::int64_t(g[a]); // toward zero, exact: |g| <= 2^53
+            c[std::size_t(a)] = t - (double(t) > g[a] ? 1 : 0);
+        }
+        return c;
     }
 
     [[nodiscard]] std::size_t hash(std::int64_t x, std::int64_t y, std::int64_t z) const noexcept {
@@ -247,7 +265,9 @@ private:
     }
 
     dvec3 lo_{0.0}, hi_{0.0};
+    dvec3 qlo_{0.0}, qhi_{0.0}; // where cell_of clamps a point: a cell beyond the items' bounds
     double cell_ = 0.0;
+    double per_cell_ = 0.0; // 1 / cell_
     unsigned bits_ = 0; // 2^bits_ buckets
     std::vector<std::uint32_t> offsets_; // bucket b lists items_[offsets_[b], offsets_[b + 1])
     std::vector<std::uint32_t> items_;
