@@ -163,6 +163,10 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
     app.add_option("--alpha", how.sppm.alpha, "sppm: fraction of new photons kept per iteration (2/3)")
         ->check(CLI::Range(1e-9, 1.0))
         ->capture_default_str();
+    app.add_option("--batch", how.sppm.batch_size,
+                   "sppm: photons a batch, the unit of work handed to threads and ranks (does not change the image)")
+        ->check(CLI::Range(std::size_t(1), most_photons))
+        ->capture_default_str();
     app.add_option("--checkpoint", how.checkpoint,
                    "sppm: write the image so far every K iterations (0: at the end only; always on Ctrl-C)")
         ->check(CLI::Range(0, 100'000'000))

@@ -114,7 +114,7 @@ TEST_CASE("photon-render sppm: Ctrl-C leaves the last complete image, the same b
     CHECK(slurp(dir / "stopped.png") == slurp(again / "full.png"));
 }
 
-TEST_CASE("photon-render sppm: --checkpoint and the final image; the same bytes for 1 and 3 threads", "[photon-render][sppm]") {
+TEST_CASE("photon-render sppm: --checkpoint and the final image; the same bytes for 1 and 3 threads, and for --batch 77", "[photon-render][sppm]") {
     const fs::path dir = scratch("checkpoint");
     const auto one = run(with(common, {"--iterations", "3", "--checkpoint", "2", "--threads", "1", "--out",
                                        (dir / "one.pfm").string()}),
@@ -126,6 +126,12 @@ TEST_CASE("photon-render sppm: --checkpoint and the final image; the same bytes 
     const auto three = run(with(common, {"--iterations", "3", "--threads", "3", "--out", (dir / "three.pfm").string()}), dir);
     REQUIRE(three.status == 0);
     CHECK(slurp(dir / "one.pfm") == slurp(dir / "three.pfm"));
+    // --batch cuts the photons into other units of work, not other sums: the same bytes.
+    const auto batched = run(with(common, {"--iterations", "3", "--threads", "2", "--batch", "77", "--out",
+                                           (dir / "batched.pfm").string()}),
+                             dir);
+    REQUIRE(batched.status == 0);
+    CHECK(slurp(dir / "one.pfm") == slurp(dir / "batched.pfm"));
     CHECK(fs::file_size(dir / "one.png") > 0);
     CHECK_FALSE(any_partial(dir));
 }
@@ -136,6 +142,7 @@ TEST_CASE("photon-render sppm: bad options exit 2, name the option, write nothin
              {{"--photons-per-iteration", "0"}, "--photons-per-iteration"},
              {{"--radius", "-1"}, "--radius"},
              {{"--alpha", "1.5"}, "--alpha"},
+             {{"--batch", "0"}, "--batch"},
              {{"--checkpoint", "-3"}, "--checkpoint"}}) {
         const fs::path dir = scratch("bad");
         const auto r = run(with(with(common, bad), {"--out", (dir / "x.pfm").string()}), dir);

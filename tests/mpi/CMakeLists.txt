@@ -61,6 +61,10 @@ if(TARGET photon-render-mpi)
   photon_mpi_same(render.sppm.n3.threads2 3 photon-render photon-render-mpi ${scenes}/mirror-caustic.txt
                   --method sppm --width 64 --height 48 --iterations 4 --photons-per-iteration 20000 --radius 0.15
                   --checkpoint 2 --seed 9 --threads 2 --no-progress --out @OUT@/sppm.pfm)
+  # batches of 333 photons handed out to 2 ranks (61 a 20,000-photon iteration, the last one short)
+  photon_mpi_same(render.sppm.n2.batch 2 photon-render photon-render-mpi ${scenes}/mirror-caustic.txt
+                  --method sppm --width 64 --height 48 --iterations 3 --photons-per-iteration 20000 --radius 0.15
+                  --batch 333 --threads 1 --no-progress --out @OUT@/sppm.pfm)
 endif()
 
 # photon::mpi::sppm_rank_exchange (the library's SPPM exchange over a process_group): every rank's
