@@ -88,7 +88,7 @@ TEST_CASE("caustic focus on airball: beneath the sphere, opposite the light, mov
     }
 }
 
-TEST_CASE("caustic spread: spec tighter than Snell at ior 1.000293; Snell at ior 1.5 focuses", "[conformance][caustic]") {
+TEST_CASE("caustic spread: spec tighter than Snell at ior 1.000293, Snell at ior 1.5 focuses", "[conformance][caustic]") {
     INFO("seed " << seed << ", " << caustic_photons << " caustic photons a run");
     const photon::dvec3 light{4, 4.3, 1};
     const patch spec = caustic_patch<photon::spec_bundle>(light, 1.000293);

@@ -114,7 +114,7 @@ TEST_CASE("photon-render sppm: Ctrl-C leaves the last complete image, the same b
     CHECK(slurp(dir / "stopped.png") == slurp(again / "full.png"));
 }
 
-TEST_CASE("photon-render sppm: --checkpoint and the final image; the same bytes for 1 and 3 threads, and for --batch 77", "[photon-render][sppm]") {
+TEST_CASE("photon-render sppm: --checkpoint and the final image, the same bytes for 1 and 3 threads, and for --batch 77", "[photon-render][sppm]") {
     const fs::path dir = scratch("checkpoint");
     const auto one = run(with(common, {"--iterations", "3", "--checkpoint", "2", "--threads", "1", "--out",
                                        (dir / "one.pfm").string()}),

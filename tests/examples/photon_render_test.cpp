@@ -121,7 +121,7 @@ TEST_CASE("photon-render: the closed sphere's radiance read back from the PFM", 
     CHECK(most <= hi);
 }
 
-TEST_CASE("photon-render: the same image bytes for 1 and 3 threads; EXR when built with OpenEXR", "[photon-render]") {
+TEST_CASE("photon-render: the same image bytes for 1 and 3 threads, EXR when built with OpenEXR", "[photon-render]") {
     const fs::path dir = scratch("threads");
     const std::string common = scenes + "/cornell-glass.txt --width 24 --height 18 --caustic 3000 --global 3000 "
                                         "--k 20 --gather 2 --spp 1 --seed 9 ";

@@ -74,7 +74,7 @@ TEST_CASE("pcg32 keyed streams differ by light and by index, and replay", "[rand
     CHECK(photon::pcg32::keyed(9, 1, 77).next() != c.next());
 }
 
-TEST_CASE("pcg32 uniform() is in [0, 1)", "[random]") {
+TEST_CASE("pcg32 uniform() is at least 0 and below 1", "[random]") {
     photon::pcg32 rng(1);
     double lo = 1.0, hi = 0.0;
     for (int i = 0; i < 100000; ++i) {
@@ -88,7 +88,7 @@ TEST_CASE("pcg32 uniform() is in [0, 1)", "[random]") {
     CHECK(hi > 1.0 - 1e-3);
 }
 
-TEST_CASE("cosine_hemisphere stays on the normal's side; frames are orthonormal", "[random]") {
+TEST_CASE("cosine_hemisphere stays on the normal's side, frames are orthonormal", "[random]") {
     photon::pcg32 rng(2);
     for (const photon::dvec3 n : {photon::dvec3(0, 0, 1), photon::dvec3(0, 0, -1),
                                   glm::normalize(photon::dvec3(1, -2, 0.3))}) {

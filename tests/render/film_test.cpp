@@ -53,7 +53,7 @@ TEST_CASE("camera streams never share a key with a photon stream of the first li
     CHECK(keys.size() == 64 + 4 * 64 * 2);
 }
 
-TEST_CASE("render_pixels: the same film bits for 1, 2 and 3 threads; a pixel's value is its samples' mean") {
+TEST_CASE("render_pixels: the same film bits for 1, 2 and 3 threads, a pixel's value is its samples' mean") {
     camera c;
     c.width = 13;
     c.height = 9;

@@ -25,7 +25,7 @@ hdr_image sample_image() {
 }
 } // namespace
 
-TEST_CASE("sRGB encoding: IEC 61966-2-1 at its breakpoint and ends; tone map scales by 2^stops") {
+TEST_CASE("sRGB encoding: IEC 61966-2-1 at its breakpoint and ends, tone map scales by 2^stops") {
     CHECK(srgb_encode(0.0) == 0.0);
     CHECK(srgb_encode(1.0) == Approx(1.0).epsilon(1e-15));
     CHECK(srgb_encode(0.0031308) == Approx(12.92 * 0.0031308));

@@ -197,7 +197,7 @@ TEST_CASE("the give-up bounds hold for a multi-record policy, at any thread coun
                     std::invalid_argument);
 }
 
-TEST_CASE("stream ids keep the old keys; iterations and passes get other streams", "[emission][keys]") {
+TEST_CASE("stream ids keep the old keys, iterations and passes get other streams", "[emission][keys]") {
     // The old scheme: the caustic pass keyed (seed, light, i), the global pass (seed, light, i | 2^63).
     for (const std::uint64_t index : {std::uint64_t(0), std::uint64_t(1), std::uint64_t(123456789)}) {
         INFO("index " << index);

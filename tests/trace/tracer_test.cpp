@@ -165,7 +165,7 @@ TEST_CASE("the spec flux shares photons equally among lights, the physical one b
     CHECK(photon::physical_flux{}.shares(lights, 0) == std::vector<std::size_t>{0, 0, 0});
 }
 
-TEST_CASE("the same seed gives the same photons; another seed others", "[tracer]") {
+TEST_CASE("the same seed gives the same photons, another seed others", "[tracer]") {
     const scene_t s = ball_over_floor(1.5);
     photon::photon_tracer<scene_t> a(s, {.seed = 9}), b(s, {.seed = 9}), c(s, {.seed = 10});
     const auto ra = a.shoot({500, 500}), rb = b.shoot({500, 500}), rc = c.shoot({500, 500});
