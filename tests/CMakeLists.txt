@@ -34,8 +34,9 @@ function(photon_add_test name)
   set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   target_compile_definitions(${name} PRIVATE
     PHOTON_SCENES_DIR="${PHOTON_SCENES_DIR}" PHOTON_TEST_DATA_DIR="${PHOTON_TEST_DATA_DIR}")
-  # --warn NoTests: a name that reaches ctest changed (CMake splits a name at ';' into two) matches
-  # no test and would pass having run nothing (Catch2 2.13 exits 0 then); with it, it fails.
+  # --warn NoTests: a test name that CMake mangles on its way to ctest (its lists split a name at
+  # ';', and an unclosed '[' joins the next names to it) matches no test case and would pass having
+  # run nothing (Catch2 2.13 exits 0 then); with it, that fails. So test names have neither.
   catch_discover_tests(${name} TEST_PREFIX "${name}/" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 endfunction()
 

@@ -693,8 +693,9 @@ private:
     std::vector<sppm_owner_log> shard_logs_;  // trace_photons' logs, one a batch traced, kept the same way
     std::vector<std::size_t> shard_bounds_; // the owners' pixels the logs are split by
     // The sharded steps' bytes, kept between iterations as the logs are (fresh megabyte buffers
-    // cost their page faults every iteration): this process's camera and photon parts, and its
-    // sections of every photon part, decoded.
+    // cost their page faults every iteration): this process's camera and photon parts, and the
+    // batch lists of its sections of every photon part (views into that round's parts, read only
+    // within take_photons).
     std::vector<std::byte> camera_bytes_, photon_bytes_;
     std::vector<sppm_decoded_part> decoded_;
     sppm_profile profile_;
