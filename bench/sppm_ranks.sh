@@ -4,8 +4,10 @@
 #   bench/sppm_ranks.sh BUILD_DIR [REPEATS=5] [-- MORE photon-render ARGS]
 # Runs `mpirun -n 1` and `mpirun -n 2` of BUILD_DIR/examples/photon-render-mpi --method sppm on
 # mirror-caustic (160 x 120, 16 iterations of 10^5 photons, r0 0.1, --threads 1) REPEATS times in
-# turns (1, 2, two 1-rank runs at once, 1, 2, ...) so a change of load on a shared machine falls
-# on all alike; the two at once are the ceiling: runs that share nothing, the most 2 cores give this
+# turns (1, 2, 2 with the rounds as MPI messages, two 1-rank runs at once, 1, 2, ...) so a change of
+# load on a shared machine falls on all alike. The 2-rank runs' rounds go through shared memory
+# (photon/mpi/shared_rounds.hpp); PHOTON_MPI_ROUNDS=messages makes them MPI_Allgatherv, the
+# baseline. The two at once are the ceiling: runs that share nothing, the most 2 cores give this
 # work here (docs/performance.md, "What two cores give"). Prints each
 # run's wall-clock and processor (user + sys, all ranks) seconds and its render stage (rank 0's
 # "render sppm ... in X s": after MPI start-up and the scene), then the medians, the speed-ups,
@@ -29,16 +31,17 @@ declare -A wall cpu stage
 pair_wall=""; pair_stage=""
 same=yes
 for ((i = 0; i < repeats; ++i)); do
-  for n in 1 2; do
-    { time "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
-        --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/n$n.pfm" "$@" > "$tmp/log" ; } 2> "$tmp/time"
+  for k in 1 2 2m; do # 2m: 2 ranks, the rounds as MPI messages
+    n=${k%m}; rounds=shared; [ "$k" = 2m ] && rounds=messages
+    { time PHOTON_MPI_ROUNDS=$rounds "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
+        --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/n$k.pfm" "$@" > "$tmp/log" ; } 2> "$tmp/time"
     read -r r u s < <(tail -n 1 "$tmp/time") # time's line comes last, after any warning of mpirun's
     g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/log")
     c=$(awk "BEGIN {print $u + $s}")
-    wall[$n]+="$r "; cpu[$n]+="$c "; stage[$n]+="$g "
-    [ "$n" = 2 ] && { grep -E '^(exchange|stages)' "$tmp/log" > "$tmp/exchange" || true; cmp -s "$tmp/n1.pfm" "$tmp/n2.pfm" || same=no; }
+    wall[$k]+="$r "; cpu[$k]+="$c "; stage[$k]+="$g "
+    [ "$n" = 2 ] && { grep -E '^(exchange|stages)' "$tmp/log" > "$tmp/exchange.$rounds" || true; cmp -s "$tmp/n1.pfm" "$tmp/n$k.pfm" || same=no; }
     printf 'run %2d, %d rank%s: %6.3f s wall, %6.3f s cpu, render stage %6.3f s\n' "$i" "$n" \
-      "$([ "$n" = 1 ] && echo ' ' || echo s)" "$r" "$c" "$g"
+      "$([ "$n" = 1 ] && echo ' ' || echo "s, rounds by $rounds")" "$r" "$c" "$g"
   done
   # The ceiling: two 1-rank runs at once, sharing nothing (what 2 cores give this work here); not
   # bound to a core, since two mpiruns would each bind their rank to core 0.
@@ -55,15 +58,18 @@ for ((i = 0; i < repeats; ++i)); do
   printf 'run %2d, two 1-rank runs at once: %6.3f s wall, render stage %6.3f s (the slower)\n' "$i" "$r" "$g"
 done
 median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
-w1=$(echo "${wall[1]}" | median); w2=$(echo "${wall[2]}" | median)
-c1=$(echo "${cpu[1]}" | median); c2=$(echo "${cpu[2]}" | median)
-g1=$(echo "${stage[1]}" | median); g2=$(echo "${stage[2]}" | median)
+w1=$(echo "${wall[1]}" | median); w2=$(echo "${wall[2]}" | median); wm=$(echo "${wall[2m]}" | median)
+c1=$(echo "${cpu[1]}" | median); c2=$(echo "${cpu[2]}" | median); cm=$(echo "${cpu[2m]}" | median)
+g1=$(echo "${stage[1]}" | median); g2=$(echo "${stage[2]}" | median); gm=$(echo "${stage[2m]}" | median)
 echo "median of $repeats, 1 rank:  $w1 s wall, $c1 s cpu, render stage $g1 s"
-echo "median of $repeats, 2 ranks: $w2 s wall, $c2 s cpu, render stage $g2 s"
+echo "median of $repeats, 2 ranks: $w2 s wall, $c2 s cpu, render stage $g2 s (rounds through shared memory)"
+echo "median of $repeats, 2 ranks: $wm s wall, $cm s cpu, render stage $gm s (rounds as MPI messages)"
 awk "BEGIN {printf \"speed-up (median, 1 rank / 2 ranks): render stage %.2fx, whole run %.2fx (target >= 1.8); cpu ratio (2 / 1) %.2f\n\", $g1 / $g2, $w1 / $w2, $c2 / $c1}"
+awk "BEGIN {printf \"speed-up with the rounds as MPI messages: render stage %.2fx, whole run %.2fx; shared memory's render stage %.3f x the messages'\n\", $g1 / $gm, $w1 / $wm, $g2 / $gm}"
 pw=$(echo "$pair_wall" | median); pg=$(echo "$pair_stage" | median)
 awk "BEGIN {printf \"ceiling (2 x 1 rank / two 1-rank runs at once, medians): render stage %.2fx, whole run %.2fx; the render stage's speed-up is %.0f%% of it\n\", 2 * $g1 / $pg, 2 * $w1 / $pw, 100 * ($g1 / $g2) / (2 * $g1 / $pg)}"
-echo "2-rank images byte-identical to the 1-rank image: $same"
-cat "$tmp/exchange"
+echo "2-rank images (both transports) byte-identical to the 1-rank image: $same"
+echo "the last 2-rank run, rounds through shared memory:"; cat "$tmp/exchange.shared"
+echo "the last 2-rank run, rounds as MPI messages:"; cat "$tmp/exchange.messages"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 [ "$same" = yes ]

@@ -43,9 +43,9 @@ public:
     /// The shared counter's value, which this call adds 1 to (each value to one process, once):
     /// SPPM's photon batches handed out as the processes come free. After `start_tickets`.
     [[nodiscard]] virtual std::uint64_t take_ticket() = 0;
-    /// Collective: every process's bytes in rank order, to every process.
-    virtual void all_gather(std::span<const std::byte> mine, std::vector<std::byte>& all,
-                            std::vector<std::size_t>& sizes) = 0;
+    /// Collective: every process's bytes in rank order, to every process, as views valid until
+    /// the next call (under MPI: in memory the ranks share, when they run on one machine).
+    [[nodiscard]] virtual std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) = 0;
     /// This process's rows of a film `height` high: (first, count).
     [[nodiscard]] virtual std::pair<int, int> rows(int height) const noexcept = 0;
     /// Collective: the root's film gets every process's rows.
@@ -74,10 +74,10 @@ public:
     [[nodiscard]] int failed(const sharing_failure& e) override { return fail(e.code, e.what()); }
     void start_tickets() override { tickets_ = 0; }
     [[nodiscard]] std::uint64_t take_ticket() override { return tickets_++; }
-    void all_gather(std::span<const std::byte> mine, std::vector<std::byte>& all,
-                    std::vector<std::size_t>& sizes) override {
-        all.assign(mine.begin(), mine.end());
-        sizes.assign(1, mine.size());
+    [[nodiscard]] std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) override {
+        bytes_.assign(mine.begin(), mine.end()); // a copy: `mine` may not outlive the views
+        part_ = bytes_;
+        return {&part_, 1};
     }
     [[nodiscard]] std::pair<int, int> rows(int height) const noexcept override { return {0, height}; }
     void gather_rows(film&) override {}
@@ -86,6 +86,8 @@ public:
 private:
     std::string program_;
     std::uint64_t tickets_ = 0;
+    std::vector<std::byte> bytes_;
+    std::span<const std::byte> part_;
 };
 
 } // namespace photon::examples

@@ -16,7 +16,9 @@ namespace photon::examples {
 /// MPI ranks (see the file comment).
 class mpi_cluster final : public cluster {
 public:
-    mpi_cluster(const mpi::environment& env, std::string program) : group_(env), program_(std::move(program)) {
+    mpi_cluster(const mpi::environment& env, std::string program,
+                mpi::round_transport transport = mpi::round_transport::automatic)
+        : group_(env, transport), program_(std::move(program)) {
         if (!group_.root()) (void)std::freopen("/dev/null", "w", stdout);
     }
     [[nodiscard]] unsigned rank() const noexcept override { return group_.rank(); }
@@ -36,9 +38,8 @@ public:
     }
     void start_tickets() override { (void)group_.tickets(); }
     [[nodiscard]] std::uint64_t take_ticket() override { return group_.tickets().take(); }
-    void all_gather(std::span<const std::byte> mine, std::vector<std::byte>& all,
-                    std::vector<std::size_t>& sizes) override {
-        group_.all_gather(mine, all, sizes);
+    [[nodiscard]] std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) override {
+        return group_.gather_views(mine);
     }
     [[nodiscard]] std::pair<int, int> rows(int height) const noexcept override { return group_.rows(height); }
     void gather_rows(film& f) override { group_.gather_rows(f); }

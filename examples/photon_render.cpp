@@ -286,9 +286,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             if (shared_run) processes.start_tickets();
             photon::ticketed_exchange exchange(
                 photon::sppm_share{processes.rank(), processes.ranks()},
-                [&processes](std::span<const std::byte> mine, std::vector<std::byte>& all, std::vector<std::size_t>& sizes) {
-                    processes.all_gather(mine, all, sizes);
-                },
+                [&processes](std::span<const std::byte> mine) { return processes.gather_views(mine); },
                 [&processes] { return processes.take_ticket(); });
             photon::sppm_sent sent;
             std::size_t state_sent = 0; // the state rounds' bytes (before each image written)

@@ -61,6 +61,18 @@ if(TARGET photon-render-mpi)
   photon_mpi_same(render.sppm.n3.threads2 3 photon-render photon-render-mpi ${scenes}/mirror-caustic.txt
                   --method sppm --width 64 --height 48 --iterations 4 --photons-per-iteration 20000 --radius 0.15
                   --checkpoint 2 --seed 9 --threads 2 --no-progress --out @OUT@/sppm.pfm)
+  # the rounds as MPI messages instead of through shared memory (PHOTON_MPI_ROUNDS, main_mpi.cpp):
+  # the same bytes
+  photon_mpi_same(render.sppm.n3.messages 3 photon-render photon-render-mpi ${scenes}/mirror-caustic.txt
+                  --method sppm --width 64 --height 48 --iterations 3 --photons-per-iteration 20000 --radius 0.15
+                  --checkpoint 2 --threads 1 --no-progress --out @OUT@/sppm.pfm)
+  set_tests_properties(mpi.render.sppm.n3.messages PROPERTIES ENVIRONMENT "${mpi_test_environment};PHOTON_MPI_ROUNDS=messages")
+  # a transport it does not know: exit 2 on every rank, naming the variable
+  add_test(NAME mpi.render.rounds_unknown
+           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=2 -DPROGRAM=$<TARGET_FILE:photon-render-mpi>
+                   "-DMESSAGE=PHOTON_MPI_ROUNDS: expected shared or messages, got 'fast'" -DWORK=${work}/rounds_unknown
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/every_rank_refuses.cmake)
+  set_tests_properties(mpi.render.rounds_unknown PROPERTIES TIMEOUT 60 ENVIRONMENT "${mpi_test_environment};PHOTON_MPI_ROUNDS=fast")
   # batches of 333 photons handed out to 2 ranks (61 a 20,000-photon iteration, the last one short)
   photon_mpi_same(render.sppm.n2.batch 2 photon-render photon-render-mpi ${scenes}/mirror-caustic.txt
                   --method sppm --width 64 --height 48 --iterations 3 --photons-per-iteration 20000 --radius 0.15
@@ -115,3 +127,14 @@ endforeach()
 if(PHOTON_SANITIZE) # the suppressions hide Open MPI's leaks, not ours
   photon_mpi_fails(leak_reported 2 leak 1 "")
 endif()
+
+# photon::mpi::shared_rounds (the rounds through shared memory on one machine): every round's parts
+# equal MPI_Allgatherv's, through growth, empty parts and a failed round; 1-3 ranks
+add_executable(shared_rounds shared_rounds.cpp)
+target_link_libraries(shared_rounds PRIVATE photon::mpi photon_warnings)
+foreach(ranks 1 2 3)
+  add_test(NAME mpi.shared_rounds.n${ranks}
+           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=${ranks} -DPROGRAM=$<TARGET_FILE:shared_rounds>
+                   "-DPASSED=shared rounds equal MPI_Allgatherv's" -P ${CMAKE_CURRENT_SOURCE_DIR}/every_rank_passes.cmake)
+  set_tests_properties(mpi.shared_rounds.n${ranks} PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
+endforeach()

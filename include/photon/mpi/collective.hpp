@@ -34,18 +34,18 @@ inline void checked(int status, const char* what) {
 }
 } // namespace detail
 
-/// One status round (see the file comment): `code` 0 with `mine` the bytes this rank brings, or
-/// `code` != 0 with `mine` its failure message. `all` gets the bytes in rank order (at the root
-/// only when `to` is root) and `sizes` each rank's count. Throws `sharing_failure` on every rank
-/// when any rank's code is not 0.
-inline void status_round(MPI_Comm comm, int code, std::span<const std::byte> mine, std::vector<std::byte>& all,
-                         std::vector<std::size_t>& sizes, destination to = destination::everyone) {
+namespace detail {
+/// A status round's first half (see the file comment): every rank's code and byte count, in one
+/// MPI_Allgather; throws `sharing_failure` on every rank when some rank's code is not 0 (after the
+/// lowest failed rank's message is broadcast), and when the round's bytes exceed what MPI counts.
+/// Sets `sizes` (each rank's count) and returns their total.
+inline std::uint64_t round_heads(MPI_Comm comm, int code, std::span<const std::byte> mine, std::vector<std::size_t>& sizes) {
     int rank = 0, ranks = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &ranks);
     const std::uint64_t head[2] = {static_cast<std::uint64_t>(static_cast<std::int64_t>(code)), mine.size()};
     std::vector<std::uint64_t> heads(2 * std::size_t(ranks));
-    detail::checked(MPI_Allgather(head, 2, MPI_UINT64_T, heads.data(), 2, MPI_UINT64_T, comm), "MPI_Allgather");
+    checked(MPI_Allgather(head, 2, MPI_UINT64_T, heads.data(), 2, MPI_UINT64_T, comm), "MPI_Allgather");
     int failed = -1;
     std::uint64_t total = 0;
     for (int r = 0; r < ranks; ++r) {
@@ -57,21 +57,32 @@ inline void status_round(MPI_Comm comm, int code, std::span<const std::byte> min
         const std::uint64_t length = std::min<std::uint64_t>(heads[2 * failed + 1], 1 << 16);
         std::string message(static_cast<std::size_t>(length), '\0');
         if (rank == failed && length > 0) message.assign(reinterpret_cast<const char*>(mine.data()), length);
-        if (length > 0)
-            detail::checked(MPI_Bcast(message.data(), int(length), MPI_CHAR, failed, comm), "MPI_Bcast");
-        throw sharing_failure(unsigned(failed), message,
-                              static_cast<int>(static_cast<std::int64_t>(heads[2 * failed])));
+        if (length > 0) checked(MPI_Bcast(message.data(), int(length), MPI_CHAR, failed, comm), "MPI_Bcast");
+        throw sharing_failure(unsigned(failed), message, static_cast<int>(static_cast<std::int64_t>(heads[2 * failed])));
     }
     // Every rank sees the same heads, so every rank refuses an oversize round alike.
     if (total > std::uint64_t(INT_MAX))
         throw sharing_failure(0, "photon::mpi: a round of " + std::to_string(total) + " bytes is more than MPI counts");
     sizes.resize(std::size_t(ranks));
-    const auto n = static_cast<std::size_t>(ranks);
+    for (int r = 0; r < ranks; ++r) sizes[std::size_t(r)] = static_cast<std::size_t>(heads[2 * r + 1]);
+    return total;
+}
+} // namespace detail
+
+/// One status round (see the file comment): `code` 0 with `mine` the bytes this rank brings, or
+/// `code` != 0 with `mine` its failure message. `all` gets the bytes in rank order (at the root
+/// only when `to` is root) and `sizes` each rank's count. Throws `sharing_failure` on every rank
+/// when any rank's code is not 0.
+inline void status_round(MPI_Comm comm, int code, std::span<const std::byte> mine, std::vector<std::byte>& all,
+                         std::vector<std::size_t>& sizes, destination to = destination::everyone) {
+    const std::uint64_t total = detail::round_heads(comm, code, mine, sizes);
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    const std::size_t n = sizes.size();
     std::vector<int> counts(n), offsets(n);
     int at = 0;
-    for (int r = 0; r < ranks; ++r) {
-        sizes[r] = static_cast<std::size_t>(heads[2 * r + 1]);
-        counts[r] = static_cast<int>(heads[2 * r + 1]);
+    for (std::size_t r = 0; r < n; ++r) {
+        counts[r] = static_cast<int>(sizes[r]);
         offsets[r] = at;
         at += counts[r];
     }

@@ -12,6 +12,7 @@
 #include <photon/mpi/collective.hpp>
 #include <photon/mpi/environment.hpp>
 #include <photon/mpi/shared_counter.hpp>
+#include <photon/mpi/shared_rounds.hpp>
 #include <photon/render/film.hpp>
 #include <photon/trace/batch_sharing.hpp>
 
@@ -28,10 +29,24 @@
 
 namespace photon::mpi {
 
+/// How `process_group::gather_views` moves its bytes: through memory the ranks share when they
+/// all run on one machine (`automatic`, shared_rounds.hpp), or always by MPI messages
+/// (`messages`: MPI_Allgatherv, what ranks on several machines use anyway).
+enum class round_transport { automatic, messages };
+
 /// The ranks of MPI_COMM_WORLD working on one job (see the file comment).
 class process_group {
 public:
-    explicit process_group(const environment& env) : comm_(env.world()), rank_(env.rank()), ranks_(env.ranks()) {}
+    /// Collective: the group of every rank (`transport`: every rank's alike, checked).
+    explicit process_group(const environment& env, round_transport transport = round_transport::automatic)
+        : comm_(env.world()), rank_(env.rank()), ranks_(env.ranks()) {
+        int mine = int(transport), least = 0, most = 0;
+        detail::checked(MPI_Allreduce(&mine, &least, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce");
+        detail::checked(MPI_Allreduce(&mine, &most, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
+        if (least != most) throw std::invalid_argument("photon::mpi::process_group: the ranks asked for different round transports");
+        if (transport == round_transport::automatic && ranks_ > 1 && on_one_machine(comm_))
+            shared_ = std::make_unique<shared_rounds>(comm_);
+    }
 
     [[nodiscard]] unsigned rank() const noexcept { return rank_; }
     [[nodiscard]] unsigned ranks() const noexcept { return ranks_; }
@@ -67,6 +82,24 @@ public:
     void all_gather(std::span<const std::byte> mine, std::vector<std::byte>& all, std::vector<std::size_t>& sizes) {
         status_round(comm_, 0, mine, all, sizes);
     }
+
+    /// Collective: every rank's bytes in rank order, to every rank, as views valid until the
+    /// group's next `gather_views`: read where they lie in memory the ranks share
+    /// (shared_rounds.hpp) when they share one machine, else gathered by MPI_Allgatherv into the
+    /// group's buffer (the same bytes either way).
+    [[nodiscard]] std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) {
+        if (shared_) return shared_->all_gather(mine);
+        status_round(comm_, 0, mine, all_, sizes_);
+        parts_.resize(sizes_.size());
+        std::size_t at = 0;
+        for (std::size_t r = 0; r < sizes_.size(); ++r) {
+            parts_[r] = std::span<const std::byte>(all_.data() + at, sizes_[r]);
+            at += sizes_[r];
+        }
+        return parts_;
+    }
+    /// Whether `gather_views` goes through shared memory.
+    [[nodiscard]] bool shares_memory() const noexcept { return shared_ != nullptr; }
 
     /// This rank's rows of a film `height` rows high: (first, count).
     [[nodiscard]] std::pair<int, int> rows(int height) const noexcept {
@@ -106,6 +139,10 @@ private:
     unsigned rank_, ranks_;
     std::unique_ptr<batch_exchange> exchange_;
     std::unique_ptr<shared_counter> tickets_; // freed (a collective) before exchange_, as every rank does
+    std::unique_ptr<shared_rounds> shared_;   // freed (a collective) first, on every rank alike
+    std::vector<std::byte> all_;              // gather_views' bytes by messages
+    std::vector<std::size_t> sizes_;
+    std::vector<std::span<const std::byte>> parts_;
 };
 
 } // namespace photon::mpi

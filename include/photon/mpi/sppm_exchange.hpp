@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// `photon::mpi::sppm_rank_exchange`: the `sppm_exchange` (render/sppm_shard.hpp) of the ranks of a
-/// `process_group`: rank r of R takes share {r, R}, each round is the group's all-gather (a
+/// `process_group`: rank r of R takes share {r, R}, each round is the group's `gather_views` (a
 /// status round: a rank that failed makes every rank throw `sharing_failure` at that round), and
 /// the photon batches are handed out from the group's ticket counter as ranks come free (an
 /// `sppm_claiming_exchange`). So `iterate_sharded(renderer, exchange)` on every rank gives every
@@ -18,12 +18,11 @@
 
 namespace photon::mpi {
 
-/// The all-gather of a process group, in `concatenating_exchange`'s shape.
+/// The all-gather of a process group, in `concatenating_exchange`'s viewing shape (through
+/// shared memory when the ranks share one machine: `process_group::gather_views`).
 struct group_gather {
     process_group* group; ///< must outlive the exchange
-    void operator()(std::span<const std::byte> mine, std::vector<std::byte>& all, std::vector<std::size_t>& sizes) const {
-        group->all_gather(mine, all, sizes);
-    }
+    [[nodiscard]] sppm_parts operator()(std::span<const std::byte> mine) const { return group->gather_views(mine); }
 };
 
 /// A ticket of a process group's counter, in `ticketed_exchange`'s shape.

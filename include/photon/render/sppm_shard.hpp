@@ -30,6 +30,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -75,14 +76,17 @@ private:
     Take take_;
 };
 
-/// An `sppm_exchange` over a concatenating all-gather `gather(mine, all, sizes)` (all: every
-/// process's bytes concatenated in rank order; sizes: each one's count), the shape of
-/// `batch_sharing::all_gather`, `mpi::process_group::all_gather` and the example programs'
-/// cluster. Its buffers are kept from one call to the next: a round allocates nothing once the
-/// first rounds have grown them (fresh megabyte-sized parts each round cost ~1.7 ms a round in page
-/// faults on this machine, more than the all-gather itself; docs/performance.md), and the parts it
-/// returns are views into the gathered bytes (copying them out took a rank ~0.6 ms a photon round
-/// of 2 x 1.3 MB).
+/// An `sppm_exchange` over an all-gather `gather`, in one of two shapes:
+/// - concatenating, `gather(mine, all, sizes)` (all: every process's bytes concatenated in rank
+///   order; sizes: each one's count), the shape of `batch_sharing::all_gather` and
+///   `mpi::process_group::all_gather`. Its buffers are kept from one call to the next: a round
+///   allocates nothing once the first rounds have grown them (fresh megabyte-sized parts each round
+///   cost ~1.7 ms a round in page faults on this machine, more than the all-gather itself;
+///   docs/performance.md), and the parts it returns are views into the gathered bytes (copying
+///   them out took a rank ~0.6 ms a photon round of 2 x 1.3 MB);
+/// - viewing, `gather(mine)` returning the parts (`sppm_parts`, valid until its next call), as
+///   `mpi::process_group::gather_views` does: the parts are then where the gather left them (in
+///   memory the ranks share, when they run on one machine), and the exchange passes them on.
 template <class Gather>
 class concatenating_exchange {
 public:
@@ -92,9 +96,18 @@ public:
     /// This process's place.
     [[nodiscard]] sppm_share share() const noexcept { return share_; }
 
-    /// Collective: every process's bytes, in rank order, as views into the gathered buffer (valid
-    /// until the next call: no part is copied).
+    /// Collective: every process's bytes, in rank order, as views (into the gathered buffer, or
+    /// where a viewing gather left them; valid until the next call: no part is copied).
     [[nodiscard]] sppm_parts all_gather(std::span<const std::byte> mine) {
+        if constexpr (std::is_invocable_r_v<sppm_parts, Gather&, std::span<const std::byte>>) {
+            return gather_(mine);
+        } else {
+            return concatenated(mine);
+        }
+    }
+
+private:
+    sppm_parts concatenated(std::span<const std::byte> mine) {
         gather_(mine, all_, sizes_);
         parts_.resize(sizes_.size());
         std::size_t at = 0;
@@ -106,7 +119,6 @@ public:
         return parts_;
     }
 
-private:
     sppm_share share_;
     Gather gather_;
     std::vector<std::byte> all_;

@@ -1,0 +1,25 @@
+# A program that must refuse its set-up on every rank: `mpirun -n RANKS PROGRAM` (with no arguments:
+# the refusal comes first) must exit non-zero, print MESSAGE once a rank, and write nothing into WORK.
+#   cmake -DMPIEXEC=... -DRANKS=n -DPROGRAM=... -DMESSAGE="..." -DWORK=... -P every_rank_refuses.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/mpirun.cmake)
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+execute_process(COMMAND ${mpirun_command} -n ${RANKS} ${PROGRAM} WORKING_DIRECTORY ${WORK}
+                RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE errors)
+set(all "${output}\n${errors}")
+if(all MATCHES "ERROR: [A-Za-z]+Sanitizer|runtime error:")
+  message(FATAL_ERROR "a sanitizer reported:\n${all}")
+endif()
+if(status EQUAL 0)
+  message(FATAL_ERROR "mpirun -n ${RANKS} ${PROGRAM} exited 0\n${all}")
+endif()
+string(REGEX MATCHALL "${MESSAGE}" said "${errors}")
+list(LENGTH said times)
+if(NOT times EQUAL RANKS)
+  message(FATAL_ERROR "expected '${MESSAGE}' from each of ${RANKS} ranks, found it ${times} times\n${all}")
+endif()
+file(GLOB written ${WORK}/*)
+if(written)
+  message(FATAL_ERROR "the refused run wrote ${written}")
+endif()
+message(STATUS "${RANKS} ranks refused: ${MESSAGE}")
