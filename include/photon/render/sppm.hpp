@@ -74,6 +74,7 @@
 #include <ctime>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -225,19 +226,21 @@ public:
                     wire_reader in(parts[r], "camera part " + std::to_string(r));
                     (void)in.get<std::uint64_t>();
                     (void)in.get<std::uint64_t>();
+                    // The other processes' pixels go straight into the grid's inputs: only their
+                    // owners read their visible points.
                     for (std::size_t p = first[r]; p < first[r + 1]; ++p) {
                         const auto m = in.get<std::uint32_t>();
-                        visible_point vp;
-                        if (m != no_point) {
-                            if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
-                            vp.mat = &materials[m];
-                            vp.position = in.get_vec();
-                            vp.normal = in.get_vec();
-                            vp.wo = in.get_vec();
-                            radius_[p] = in.get<double>();
-                            if (!(radius_[p] > 0.0) || !std::isfinite(radius_[p])) in.fail("a radius not > 0");
+                        if (m == no_point) {
+                            grid_inputs(p, nullptr, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0);
+                            continue;
                         }
-                        points_[p] = vp;
+                        if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
+                        const std::byte* at = in.view(camera_wire_bytes - sizeof(std::uint32_t)).data(); // one check a pixel
+                        double v[10];
+                        std::memcpy(v, at, sizeof v);
+                        if (!(v[9] > 0.0) || !std::isfinite(v[9])) in.fail("a radius not > 0");
+                        radius_[p] = v[9];
+                        grid_inputs(p, &materials[m], {v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]);
                     }
                     in.finish();
                 }
@@ -481,24 +484,25 @@ private:
                     const int j = view_.height - 1 - int(row);
                     const visible_point vp = visible(view_.pixel_ray(column, j, u, v), rng);
                     points_[p] = vp;
+                    grid_inputs(p, vp.mat, vp.position, vp.normal, vp.wo, radius_[p]);
                     if (vp.mat) ld_[p] += vp.beta * direct(vp);
                 }
         });
     }
 
-    /// The hash grid over this iteration's visible points, each with its pixel's radius (rebuilt
-    /// into the last iteration's memory).
-    void build_grid() {
-        // Chunks of 4096 pixels: 19 at 320 x 240, so 2 threads end within a chunk of each other.
-        parallel_for(radius_.size(), shared_.threads, 1 << 12, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t p = begin; p < end; ++p) {
-                radii_[p] = points_[p].mat ? radius_[p] : 0.0;
-                centres_[p] = points_[p].mat ? points_[p].position : dvec3(0.0);
-                splat_points_[p] = {points_[p].normal, points_[p].wo, points_[p].mat};
-            }
-        });
-        grid_.build(centres_, radii_, shared_.threads);
+    /// Pixel p's entries in the grid's inputs (its visible point's position and radius, what its
+    /// splats read), written as its visible point is found or arrives: a separate pass over the
+    /// film copying them out of the visible points took 17 ns a pixel, 0.6 % of an SPPM run.
+    void grid_inputs(std::size_t p, const material* mat, const dvec3& position, const dvec3& normal, const dvec3& wo,
+                     double radius) noexcept {
+        radii_[p] = mat ? radius : 0.0;
+        centres_[p] = mat ? position : dvec3(0.0);
+        splat_points_[p] = {normal, wo, mat};
     }
+
+    /// The hash grid over this iteration's visible points, each with its pixel's radius (rebuilt
+    /// into the last iteration's memory; its inputs are set pixel by pixel, `grid_inputs`).
+    void build_grid() { grid_.build(centres_, radii_, shared_.threads); }
 
     /// The per-pixel update (pbrt-v4, SPPMIntegrator: N, r, tau with gamma = alpha); then a new iteration.
     void update() {

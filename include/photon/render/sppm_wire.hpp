@@ -32,6 +32,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -62,22 +63,26 @@ using sppm_parts = std::span<const std::span<const std::byte>>;
 /// The material index of a pixel without a visible point.
 inline constexpr std::uint32_t no_point = 0xffff'ffffu;
 
-/// Appends fixed-width values to a byte buffer.
+/// Appends fixed-width values to a byte buffer. The buffer's size runs ahead of what is written
+/// (grown by doubling, or by `reserve`), so that a value is a memcpy and a cursor step: resizing the
+/// vector at every value (zeroing its new bytes first) made an SPPM camera part's 10 values a pixel
+/// cost 36 ns a pixel.
 class wire_writer {
 public:
     /// A writer of a new buffer.
     wire_writer() = default;
-    /// A writer that starts empty in `reuse`'s memory (its bytes dropped, its capacity kept): a
-    /// caller that writes a part every round hands the last round's buffer back, so the pages are
-    /// not faulted in afresh.
-    explicit wire_writer(std::vector<std::byte> reuse) noexcept : bytes_(std::move(reuse)) { bytes_.clear(); }
+    /// A writer that starts empty in `reuse`'s memory (its bytes dropped, its capacity and size
+    /// kept as room): a caller that writes a part every round hands the last round's buffer back,
+    /// so the pages are not faulted in, nor zeroed, afresh.
+    explicit wire_writer(std::vector<std::byte> reuse) noexcept : bytes_(std::move(reuse)) {}
 
     /// Appends the bytes of a trivially copyable value.
     template <class T>
     void put(const T& value) {
-        const std::size_t at = bytes_.size();
-        bytes_.resize(at + sizeof(T));
-        std::memcpy(bytes_.data() + at, &value, sizeof(T));
+        static_assert(std::is_trivially_copyable_v<T>, "photon::wire_writer: values travel as their bytes");
+        if (bytes_.size() - at_ < sizeof(T)) grow(sizeof(T));
+        std::memcpy(bytes_.data() + at_, &value, sizeof(T));
+        at_ += sizeof(T);
     }
     /// Appends a vector's three doubles.
     void put(const dvec3& v) {
@@ -85,13 +90,22 @@ public:
         put(v.y);
         put(v.z);
     }
-    /// Reserves room for `n` more bytes.
-    void reserve(std::size_t n) { bytes_.reserve(bytes_.size() + n); }
-    /// The bytes so far (moved out).
-    [[nodiscard]] std::vector<std::byte> take() noexcept { return std::move(bytes_); }
+    /// Makes room for `n` more bytes.
+    void reserve(std::size_t n) {
+        if (bytes_.size() - at_ < n) bytes_.resize(at_ + n);
+    }
+    /// The bytes written (moved out).
+    [[nodiscard]] std::vector<std::byte> take() noexcept {
+        bytes_.resize(at_); // shrinking: no byte is written
+        at_ = 0;
+        return std::move(bytes_);
+    }
 
 private:
-    std::vector<std::byte> bytes_;
+    void grow(std::size_t n) { bytes_.resize(std::max(at_ + n, 2 * bytes_.size())); }
+
+    std::vector<std::byte> bytes_; // [0, at_) written; the rest room
+    std::size_t at_ = 0;
 };
 
 /// Reads fixed-width values from bytes, throwing on a short part.
