@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # SPPM on 2 MPI ranks x 1 thread against 1 rank x 1 thread (docs/performance.md, "SPPM on several
 # processes"): the issue's "2 ranks >= 1.8x one" for SPPM, and the bytes a rank sends.
-#   bench/sppm_ranks.sh BUILD_DIR [REPEATS=5] [-- MORE photon-render ARGS]
+#   bench/sppm_ranks.sh BUILD_DIR [REPEATS=5] [ITERATIONS=16] [-- MORE photon-render ARGS]
 # Runs `mpirun -n 1` and `mpirun -n 2` of BUILD_DIR/examples/photon-render-mpi --method sppm on
-# mirror-caustic (160 x 120, 16 iterations of 10^5 photons, r0 0.1, --threads 1) REPEATS times in
+# mirror-caustic (160 x 120, ITERATIONS iterations of 10^5 photons, r0 0.1, --threads 1; the
+# first iteration takes ~1.4x a later one on 2 ranks, 1.2x on one: buffers and the shared window
+# grown, pages faulted in, so a longer run shows the iterations' own speed-up) REPEATS times in
 # turns (1, 2, 2 with the rounds as MPI messages, two 1-rank runs at once, 1, 2, ...) so a change of
 # load on a shared machine falls on all alike. The 2-rank runs' rounds go through shared memory
 # (photon/mpi/shared_rounds.hpp); PHOTON_MPI_ROUNDS=messages makes them MPI_Allgatherv, the
@@ -15,11 +17,14 @@
 # rank's processor seconds per stage and wall seconds in the exchange rounds (of the last 2-rank run:
 # a round's wait is the other rank's lead, so the two ranks' waits show their imbalance).
 set -euo pipefail
-build=${1:?usage: sppm_ranks.sh BUILD_DIR [REPEATS] [-- ARGS]}
-repeats=${2:-5}
-case $repeats in ''|*[!0-9]*|0) echo "sppm_ranks.sh: REPEATS must be a whole number >= 1, got '$repeats'" >&2; exit 2;; esac
-shift $(( $# < 2 ? $# : 2 ))
+build=${1:?usage: sppm_ranks.sh BUILD_DIR [REPEATS] [ITERATIONS] [-- ARGS]}
+shift
+repeats=5 iterations=16
+[ $# -gt 0 ] && [ "$1" != "--" ] && { repeats=$1; shift; }
+[ $# -gt 0 ] && [ "$1" != "--" ] && { iterations=$1; shift; }
 [ "${1:-}" = "--" ] && shift
+case $repeats in ''|*[!0-9]*|0) echo "sppm_ranks.sh: REPEATS must be a whole number >= 1, got '$repeats'" >&2; exit 2;; esac
+case $iterations in ''|*[!0-9]*|0) echo "sppm_ranks.sh: ITERATIONS must be a whole number >= 1, got '$iterations'" >&2; exit 2;; esac
 bin=$build/examples/photon-render-mpi
 scene=$(dirname "$0")/../scenes/mirror-caustic.txt
 mpirun=(mpirun --oversubscribe)
@@ -33,7 +38,7 @@ same=yes
 for ((i = 0; i < repeats; ++i)); do
   for k in 1 2 2m; do # 2m: 2 ranks, the rounds as MPI messages
     n=${k%m}; rounds=shared; [ "$k" = 2m ] && rounds=messages
-    { time PHOTON_MPI_ROUNDS=$rounds "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
+    { time PHOTON_MPI_ROUNDS=$rounds "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width 160 --height 120 --iterations "$iterations" \
         --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/n$k.pfm" "$@" > "$tmp/log" ; } 2> "$tmp/time"
     read -r r u s < <(tail -n 1 "$tmp/time") # time's line comes last, after any warning of mpirun's
     g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/log")
@@ -47,7 +52,7 @@ for ((i = 0; i < repeats; ++i)); do
   # bound to a core, since two mpiruns would each bind their rank to core 0.
   { time { pids=()
     for k in a b; do
-      "${mpirun[@]}" --bind-to none -n 1 "$bin" "$scene" --method sppm --width 160 --height 120 --iterations 16 \
+      "${mpirun[@]}" --bind-to none -n 1 "$bin" "$scene" --method sppm --width 160 --height 120 --iterations "$iterations" \
         --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/p$k.pfm" "$@" > "$tmp/log$k" 2>&1 &
       pids+=($!)
     done; failed=0; wait "${pids[0]}" || failed=1; wait "${pids[1]}" || failed=1; } ; } 2> "$tmp/time"
@@ -61,6 +66,7 @@ median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR] = $1} END {print a[
 w1=$(echo "${wall[1]}" | median); w2=$(echo "${wall[2]}" | median); wm=$(echo "${wall[2m]}" | median)
 c1=$(echo "${cpu[1]}" | median); c2=$(echo "${cpu[2]}" | median); cm=$(echo "${cpu[2m]}" | median)
 g1=$(echo "${stage[1]}" | median); g2=$(echo "${stage[2]}" | median); gm=$(echo "${stage[2m]}" | median)
+echo "$iterations iterations a run"
 echo "median of $repeats, 1 rank:  $w1 s wall, $c1 s cpu, render stage $g1 s"
 echo "median of $repeats, 2 ranks: $w2 s wall, $c2 s cpu, render stage $g2 s (rounds through shared memory)"
 echo "median of $repeats, 2 ranks: $wm s wall, $cm s cpu, render stage $gm s (rounds as MPI messages)"

@@ -15,8 +15,9 @@
 ///   writes are made visible by MPI_Win_sync, the barrier, and MPI_Win_sync (the MPI-3 shared
 ///   memory model's pattern, the window locked once for the object's life);
 /// - the segments grow, all alike and collectively, when a round's largest part does not fit
-///   (every rank knows every size after the heads, so all decide the same); a rank that cannot
-///   allocate tells the others in a status round, so none is left at the barrier;
+///   (every rank knows every size after the heads, so all decide the same), to at least twice their
+///   size; a rank that cannot allocate tells the others in a status round, so none is left at the
+///   barrier;
 /// - made and freed by every rank at the same point (both are collectives).
 #include <photon/mpi/collective.hpp>
 
@@ -74,7 +75,9 @@ public:
         parts_.assign(sizes_.size(), {});
         const std::size_t largest = *std::max_element(sizes_.begin(), sizes_.end());
         if (largest == 0) return parts_; // nothing to share: the heads were the round
-        if (largest > capacity_) grow(largest + largest / 4);
+        // Grown by at least doubling: an SPPM run's camera parts, then its larger photon parts, then
+        // those a little larger still, each made the window again at first.
+        if (largest > capacity_) grow(std::max(largest + largest / 4, 2 * capacity_));
         if (!mine.empty()) std::memcpy(segments_[rank_], mine.data(), mine.size());
         detail::checked(MPI_Win_sync(window_), "MPI_Win_sync");
         detail::checked(MPI_Barrier(comm_), "MPI_Barrier");
