@@ -18,7 +18,8 @@
 ///   (every rank knows every size after the heads, so all decide the same), to at least twice their
 ///   size; a rank that cannot allocate tells the others in a status round, so none is left at the
 ///   barrier;
-/// - made and freed by every rank at the same point (both are collectives).
+/// - made by every rank, and freed by every rank at the same point (freeing the window is a
+///   collective).
 #include <photon/mpi/collective.hpp>
 
 #include <mpi.h>
@@ -54,7 +55,8 @@ namespace photon::mpi {
 /// machine (`on_one_machine`).
 class shared_rounds {
 public:
-    /// Collective: the rounds of `comm`'s ranks (no memory yet: the first round allocates it).
+    /// The rounds of `comm`'s ranks, made by every rank (no memory yet: the first round with bytes
+    /// allocates it, collectively).
     explicit shared_rounds(MPI_Comm comm) : comm_(comm) {
         int rank = 0, ranks = 1;
         MPI_Comm_rank(comm, &rank);
