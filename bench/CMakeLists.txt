@@ -102,3 +102,10 @@ if(PHOTON_WITH_MPI)
   target_link_libraries(mpi-bench PRIVATE photon::mpi photon_warnings)
   target_compile_definitions(mpi-bench PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 endif()
+
+# ---- sppm-shard-probe (issue 12): the sharded SPPM iteration's processor time against one
+# process's, stage by stage, in one thread (no MPI). Run by hand: build-dir/bench/sppm-shard-probe
+# [--again] (docs/performance.md, "Where the rest goes").
+add_executable(sppm-shard-probe sppm_shard_probe.cpp)
+target_link_libraries(sppm-shard-probe PRIVATE photon::photon photon_warnings)
+target_compile_definitions(sppm-shard-probe PRIVATE PHOTON_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
