@@ -78,17 +78,19 @@ int run(int argc, char** argv) {
     for (int i = 0; i < iterations; ++i) {
         const stages p0 = stages::of(one.profile()), a0 = stages::of(a.profile()), b0 = stages::of(b.profile());
         one.iterate();
-        const std::vector<std::byte> ca = a.trace_camera(sa), cb = b.trace_camera(sb);
+        // The parts are the renderers' own buffers, valid until their next trace: no copies.
+        const std::vector<std::byte>& ca = a.trace_camera(sa);
+        const std::vector<std::byte>& cb = b.trace_camera(sb);
         const std::span<const std::byte> camera[2] = {ca, cb};
         a.take_camera(camera);
         b.take_camera(camera);
-        const std::vector<std::byte> pb = b.trace_photons(sb);
+        const std::vector<std::byte>& pb = b.trace_photons(sb);
         double t0 = a.profile().photons.cpu, t1 = t0;
         if (again) {
             (void)a.trace_photons(sa); // its bytes dropped: traced again below, the same
             t1 = a.profile().photons.cpu;
         }
-        const std::vector<std::byte> pa = a.trace_photons(sa);
+        const std::vector<std::byte>& pa = a.trace_photons(sa);
         const std::span<const std::byte> photons[2] = {pa, pb};
         a.take_photons(photons);
         b.take_photons(photons);

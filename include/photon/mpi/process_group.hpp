@@ -40,10 +40,11 @@ public:
     /// Collective: the group of every rank (`transport`: every rank's alike, checked).
     explicit process_group(const environment& env, round_transport transport = round_transport::automatic)
         : comm_(env.world()), rank_(env.rank()), ranks_(env.ranks()) {
-        int mine = int(transport), least = 0, most = 0;
-        detail::checked(MPI_Allreduce(&mine, &least, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce");
-        detail::checked(MPI_Allreduce(&mine, &most, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
-        if (least != most) throw std::invalid_argument("photon::mpi::process_group: the ranks asked for different round transports");
+        // The largest of t and of -t in one reduction: they differ unless every rank's t is alike.
+        const int mine[2] = {int(transport), -int(transport)};
+        int most[2] = {0, 0};
+        detail::checked(MPI_Allreduce(mine, most, 2, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
+        if (most[0] != -most[1]) throw std::invalid_argument("photon::mpi::process_group: the ranks asked for different round transports");
         if (transport == round_transport::automatic && ranks_ > 1 && on_one_machine(comm_))
             shared_ = std::make_unique<shared_rounds>(comm_);
     }

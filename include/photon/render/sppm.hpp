@@ -300,7 +300,7 @@ public:
                     claimed[b] = 1;
                     mine.push_back(std::uint32_t(b));
                 }
-                if (shard_logs_.size() < mine.size()) shard_logs_.resize(mine.size(), sppm_owner_log(bounds));
+                while (shard_logs_.size() < mine.size()) shard_logs_.emplace_back(bounds); // made only when the logs grow
                 trace_batches(key, start, mine.size() - start, [&](std::size_t j) { return std::size_t(mine[start + j]); },
                               [&](std::size_t j) -> sppm_owner_log& { return shard_logs_[start + j]; });
             }
