@@ -7,7 +7,8 @@
 // the plain one's over iterations SKIP..N-1 (the first ones warm the buffers), and, with --again,
 // each sharded rank 0 photon stage timed twice (right after rank 1's work, then at once again on
 // warm caches; the table then counts the first): how much of an iteration's photon stage is
-// warming its working set. The images
+// warming its working set; and the sharded renderers' encoding, the processor time of
+// `trace_camera` and `trace_photons` outside their stages (the parts written). The images
 // are compared: the two ranks' pixels must be the plain renderer's, bit for bit.
 //   sppm-shard-probe [--iterations N] [--skip K] [--again]     (defaults 40, 8)
 #include <photon/render/sppm.hpp>
@@ -20,6 +21,7 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 #include <span>
 #include <string>
@@ -75,23 +77,35 @@ int run(int argc, char** argv) {
     const photon::sppm_share sa{0, 2}, sb{1, 2};
     stages plain, rank0, rank1;
     double first = 0, second = 0; // --again: rank 0's photon stage after rank 1's work, then at once
+    double encode_camera[2] = {0, 0}, encode_photons[2] = {0, 0}; // each rank's, outside its stages
+    // Processor seconds of trace(), less what its stage `stage` (a profile's seconds) counted.
+    const auto outside = [](auto&& trace, auto&& stage) {
+        const double s0 = stage();
+        const std::clock_t c0 = std::clock();
+        trace();
+        return double(std::clock() - c0) / CLOCKS_PER_SEC - (stage() - s0);
+    };
     for (int i = 0; i < iterations; ++i) {
         const stages p0 = stages::of(one.profile()), a0 = stages::of(a.profile()), b0 = stages::of(b.profile());
         one.iterate();
         // The parts are the renderers' own buffers, valid until their next trace: no copies.
-        const std::vector<std::byte>& ca = a.trace_camera(sa);
-        const std::vector<std::byte>& cb = b.trace_camera(sb);
-        const std::span<const std::byte> camera[2] = {ca, cb};
+        const std::vector<std::byte>* ca = nullptr;
+        const std::vector<std::byte>* cb = nullptr;
+        const double ea = outside([&] { ca = &a.trace_camera(sa); }, [&] { return a.profile().camera.cpu; });
+        const double eb = outside([&] { cb = &b.trace_camera(sb); }, [&] { return b.profile().camera.cpu; });
+        const std::span<const std::byte> camera[2] = {*ca, *cb};
         a.take_camera(camera);
         b.take_camera(camera);
-        const std::vector<std::byte>& pb = b.trace_photons(sb);
+        const std::vector<std::byte>* pb = nullptr;
+        const double fb = outside([&] { pb = &b.trace_photons(sb); }, [&] { return b.profile().photons.cpu; });
         double t0 = a.profile().photons.cpu, t1 = t0;
         if (again) {
             (void)a.trace_photons(sa); // its bytes dropped: traced again below, the same
             t1 = a.profile().photons.cpu;
         }
-        const std::vector<std::byte>& pa = a.trace_photons(sa);
-        const std::span<const std::byte> photons[2] = {pa, pb};
+        const std::vector<std::byte>* pa = nullptr;
+        const double fa = outside([&] { pa = &a.trace_photons(sa); }, [&] { return a.profile().photons.cpu; });
+        const std::span<const std::byte> photons[2] = {*pa, *pb};
         a.take_photons(photons);
         b.take_photons(photons);
         if (i >= skip) {
@@ -99,6 +113,8 @@ int run(int argc, char** argv) {
             rank0 += stages::of(a.profile()) - a0;
             if (again) rank0.photons -= a.profile().photons.cpu - t1; // the table counts the first run only
             rank1 += stages::of(b.profile()) - b0;
+            encode_camera[0] += ea, encode_camera[1] += eb;
+            encode_photons[0] += fa, encode_photons[1] += fb;
             if (again) {
                 first += t1 - t0;
                 second += a.profile().photons.cpu - t1;
@@ -121,6 +137,9 @@ int run(int argc, char** argv) {
     row("photons", plain.photons, rank0.photons, rank1.photons);
     row("merge", plain.merge, rank0.merge, rank1.merge);
     row("update", plain.update, rank0.update, rank1.update);
+    std::printf("  encoding, outside the stages (the plain renderer has none): camera parts %.3f + %.3f s, photon "
+                "parts %.3f + %.3f s\n",
+                encode_camera[0], encode_camera[1], encode_photons[0], encode_photons[1]);
     if (again) {
         std::printf("rank 0's photon stage: %.3f s first in its iteration (after rank 1's work), %.3f s at once again "
                     "(%.1f %% less; %.2f ms an iteration)\n",
