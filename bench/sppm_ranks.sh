@@ -13,6 +13,8 @@
 # work here (docs/performance.md, "What two cores give"). Prints each
 # run's wall-clock and processor (user + sys, all ranks) seconds and its render stage (rank 0's
 # "render sppm ... in X s": after MPI start-up and the scene), then the medians, the speed-ups,
+# the same for the iterations after the first (photon-render's "pace" line: the first iteration grows
+# the buffers and has the largest radii, so the others are a long run's pace),
 # whether every image has the bytes of the 1-rank one, rank 0's bytes sent an iteration, and each
 # rank's processor seconds per stage and wall seconds in the exchange rounds (of the last 2-rank run:
 # a round's wait is the other rank's lead, so the two ranks' waits show their imbalance).
@@ -32,7 +34,7 @@ mpirun=(mpirun --oversubscribe)
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 TIMEFORMAT='%R %U %S'
-declare -A wall cpu stage
+declare -A wall cpu stage later
 pair_wall=""; pair_stage=""
 same=yes
 for ((i = 0; i < repeats; ++i)); do
@@ -43,7 +45,8 @@ for ((i = 0; i < repeats; ++i)); do
     read -r r u s < <(tail -n 1 "$tmp/time") # time's line comes last, after any warning of mpirun's
     g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/log")
     c=$(awk "BEGIN {print $u + $s}")
-    wall[$k]+="$r "; cpu[$k]+="$c "; stage[$k]+="$g "
+    l=$(sed -n 's/^pace .* the other [0-9]* in \([0-9.]*\) s an iteration$/\1/p' "$tmp/log")
+    wall[$k]+="$r "; cpu[$k]+="$c "; stage[$k]+="$g "; later[$k]+="${l:-0} "
     [ "$n" = 2 ] && { grep -E '^(exchange|stages)' "$tmp/log" > "$tmp/exchange.$rounds" || true; cmp -s "$tmp/n1.pfm" "$tmp/n$k.pfm" || same=no; }
     printf 'run %2d, %d rank%s: %6.3f s wall, %6.3f s cpu, render stage %6.3f s\n' "$i" "$n" \
       "$([ "$n" = 1 ] && echo ' ' || echo "s, rounds by $rounds")" "$r" "$c" "$g"
@@ -71,6 +74,10 @@ echo "median of $repeats, 1 rank:  $w1 s wall, $c1 s cpu, render stage $g1 s"
 echo "median of $repeats, 2 ranks: $w2 s wall, $c2 s cpu, render stage $g2 s (rounds through shared memory)"
 echo "median of $repeats, 2 ranks: $wm s wall, $cm s cpu, render stage $gm s (rounds as MPI messages)"
 awk "BEGIN {printf \"speed-up (median, 1 rank / 2 ranks): render stage %.2fx, whole run %.2fx (target >= 1.8); cpu ratio (2 / 1) %.2f\n\", $g1 / $g2, $w1 / $w2, $c2 / $c1}"
+if [ "$iterations" -gt 1 ]; then
+  l1=$(echo "${later[1]}" | median); l2=$(echo "${later[2]}" | median); lm=$(echo "${later[2m]}" | median)
+  awk "BEGIN {printf \"the iterations after the first (medians, s an iteration): 1 rank %.4f, 2 ranks %.4f (shared memory), %.4f (messages); speed-up %.2fx, %.2fx\n\", $l1, $l2, $lm, $l1 / $l2, $l1 / $lm}"
+fi
 awk "BEGIN {printf \"speed-up with the rounds as MPI messages: render stage %.2fx, whole run %.2fx; shared memory's render stage %.3f x the messages'\n\", $g1 / $gm, $w1 / $wm, $g2 / $gm}"
 pw=$(echo "$pair_wall" | median); pg=$(echo "$pair_stage" | median)
 awk "BEGIN {printf \"ceiling (2 x 1 rank / two 1-rank runs at once, medians): render stage %.2fx, whole run %.2fx; the render stage's speed-up is %.0f%% of it\n\", 2 * $g1 / $pg, 2 * $w1 / $pw, 100 * ($g1 / $g2) / (2 * $g1 / $pg)}"

@@ -294,6 +294,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             start = clock_type::now();
             double stops_used = 0.0;
             int written = 0;
+            double first_iteration = 0.0; // wall seconds to the end of the first iteration
             while (renderer.iterations_done() < how.sppm.iterations) {
                 if (shared_run ? photon::any_stops(exchange, interrupted != 0) : interrupted != 0) {
                     interrupted = 1;
@@ -307,6 +308,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                 const int done = renderer.iterations_done();
                 completed = done;
                 per = seconds_since(start) / done;
+                if (done == 1) first_iteration = per;
                 if (how.checkpoint > 0 && done % how.checkpoint == 0 && done < how.sppm.iterations) {
                     if (shared_run) { // each rank owns only its rows
                         state_sent += photon::gather_state(renderer, exchange);
@@ -337,6 +339,11 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             const photon::dvec3 mean = renderer.image().mean();
             std::printf("render   sppm %d iteration%s in %.3f s (%.3g s an iteration)%s\n", done, done == 1 ? "" : "s", total,
                         done > 0 ? total / done : 0.0, interrupted ? "; interrupted" : "");
+            // The first iteration apart: it grows the buffers (and, on several ranks, the shared
+            // window) and has the largest radii, so the others show the pace of a long run.
+            if (done > 1)
+                std::printf("pace     the first iteration in %.4f s, the other %d in %.4f s an iteration\n", first_iteration,
+                            done - 1, (total - first_iteration) / (done - 1));
             if (shared_run && done > 0) {
                 // Rank 0's share: its rows' pixels and the photons of the batches it was handed
                 // (sppm_wire.hpp's sizes).
