@@ -1,16 +1,18 @@
 // sppm-shard-probe: the sharded SPPM iteration's processor time against one process's, with no MPI
 // and no concurrency (docs/performance.md, "Where the rest goes"). Two sharded renderers, ranks 0
 // and 1 of 2 (render/sppm_shard.hpp's steps, their parts handed over in memory), and one plain
-// renderer (`iterate()`) render mirror-caustic 160 x 120, 10^5 photons an iteration, r0 0.1, one
-// thread, stepped in turns an iteration at a time so that a change of the machine's speed falls on
-// all three alike. Prints, per stage, the two sharded renderers' processor seconds summed against
-// the plain one's over iterations SKIP..N-1 (the first ones warm the buffers), and, with --again,
-// each sharded rank 0 photon stage timed twice (right after rank 1's work, then at once again on
-// warm caches; the table then counts the first): how much of an iteration's photon stage is
-// warming its working set; and the sharded renderers' encoding, the processor time of
-// `trace_camera` and `trace_photons` outside their stages (the parts written). The images
-// are compared: the two ranks' pixels must be the plain renderer's, bit for bit.
-//   sppm-shard-probe [--iterations N] [--skip K] [--again]     (defaults 40, 8)
+// renderer (`iterate()`) render mirror-caustic (160 x 120, or --film W H), 10^5 photons an
+// iteration, r0 0.1, one thread, stepped in turns an iteration at a time so that a change of the
+// machine's speed falls on all three alike. Prints:
+// - per stage, the two sharded renderers' processor seconds summed against the plain one's over
+//   iterations SKIP..N-1 (the first ones warm the buffers);
+// - the sharded renderers' encoding: the processor time of `trace_camera` and `trace_photons`
+//   outside their stages (the parts written);
+// - with --again, each sharded rank 0 photon stage timed twice (right after rank 1's work, then at
+//   once again on warm caches; the table then counts the first): how much of an iteration's photon
+//   stage is warming its working set.
+// The images are compared: the two ranks' pixels must be the plain renderer's, bit for bit.
+//   sppm-shard-probe [--iterations N] [--skip K] [--again] [--film W H]   (defaults 40, 8, 160 x 120)
 #include <photon/render/sppm.hpp>
 #include <photon/render/sppm_shard.hpp>
 #include <photon/scene/build.hpp>
@@ -47,17 +49,20 @@ struct stages {
 };
 
 int run(int argc, char** argv) {
-    int iterations = 40, skip = 8;
+    int iterations = 40, skip = 8, width = 160, height = 120;
     bool again = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--again") {
             again = true;
+        } else if (a == "--film" && i + 2 < argc) {
+            width = std::stoi(argv[++i]);
+            height = std::stoi(argv[++i]);
         } else if ((a == "--iterations" || a == "--skip") && i + 1 < argc) {
             const int v = std::stoi(argv[++i]);
             (a == "--iterations" ? iterations : skip) = v;
         } else {
-            std::fprintf(stderr, "usage: sppm-shard-probe [--iterations N] [--skip K] [--again]\n");
+            std::fprintf(stderr, "usage: sppm-shard-probe [--iterations N] [--skip K] [--again] [--film W H]\n");
             return 2;
         }
     }
@@ -65,13 +70,17 @@ int run(int argc, char** argv) {
         std::fprintf(stderr, "sppm-shard-probe: need 0 <= skip < iterations\n");
         return 2;
     }
+    if (width < 1 || height < 2) {
+        std::fprintf(stderr, "sppm-shard-probe: --film needs a width >= 1 and a height >= 2 (a row a rank)\n");
+        return 2;
+    }
     const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/mirror-caustic.txt"));
     photon::sppm_options o;
     o.photons_per_iteration = 100'000;
     o.initial_radius = 0.1;
     photon::render_options s;
-    s.width = 160;
-    s.height = 120;
+    s.width = width;
+    s.height = height;
     s.threads = 1;
     photon::sppm_renderer<scene_t> one(scene, *scene.view(), o, s), a(scene, *scene.view(), o, s), b(scene, *scene.view(), o, s);
     const photon::sppm_share sa{0, 2}, sb{1, 2};
