@@ -5,11 +5,14 @@
 // invalid items (radius 0, negative, NaN; a non-finite centre), few items in a wide box (a small
 // table: many cells share a bucket, so the per-item deduplication is exercised), queries on and
 // just inside the items' spheres and far outside the items' bounds;
-// the same lists on 1, 2, 3 threads; a rebuild into a used grid gives a fresh grid's lists. The
+// the same lists on 1, 2, 3 threads; a rebuild into a used grid gives a fresh grid's lists; a grid
+// built together by 1, 2, 3 processes (threads as a `grid_team`) lists exactly what one build lists. The
 // oracle is exact (the same floating-point distance test SPPM makes), so nothing here is statistical;
 // the points come from fixed pcg32 seeds (INFO'd).
 #include <photon/random/pcg32.hpp>
 #include <photon/render/hash_grid.hpp>
+
+#include "thread_team.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -17,8 +20,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace photon;
@@ -209,4 +214,107 @@ TEST_CASE("hash_grid: items with denormal radii are candidates at their centres"
         const auto found = grid.candidates(centres[i]);
         CHECK(std::count(found.begin(), found.end(), i) == 1);
     }
+}
+
+namespace {
+
+// Each of R threads builds its `grids[r]` with build_shared over `it`, split by `bounds`; returns
+// each thread's exception message ("" when none).
+std::vector<std::string> build_together(std::vector<hash_grid>& grids, test::team_hall& hall, const items& it,
+                                        const std::vector<std::size_t>& bounds) {
+    const unsigned ranks = unsigned(grids.size());
+    std::vector<std::string> failed(ranks);
+    std::vector<std::thread> threads;
+    for (unsigned r = 0; r < ranks; ++r)
+        threads.emplace_back([&, r] {
+            test::thread_team team(hall, r, ranks);
+            try {
+                grids[r].build_shared(it.centres, it.radii, bounds, team);
+            } catch (const std::exception& e) {
+                failed[r] = e.what();
+            }
+        });
+    for (auto& t : threads) t.join();
+    return failed;
+}
+
+// Every grid's candidates at every query are `one`'s.
+void check_same(const std::vector<hash_grid>& grids, const hash_grid& one, const std::vector<dvec3>& queries) {
+    for (std::size_t r = 0; r < grids.size(); ++r)
+        for (std::size_t k = 0; k < queries.size(); ++k) {
+            const auto a = grids[r].candidates(queries[k]), b = one.candidates(queries[k]);
+            INFO("process " << r << ", query " << k);
+            REQUIRE(std::vector<std::uint32_t>(a.begin(), a.end()) == std::vector<std::uint32_t>(b.begin(), b.end()));
+        }
+}
+
+} // namespace
+
+TEST_CASE("hash_grid: a grid built together by 1, 2, 3 processes lists what one build lists", "[render][hash_grid][shared]") {
+    // Threads as the processes (tests/render/thread_team.hpp). Uniform and clustered items with
+    // invalid ones among them, parts of unequal sizes and an empty one; rebuilt smaller (the rooms
+    // kept) and larger (every region grown: new memory), on the same grids. The candidates must
+    // be one process's (whose build the tests above hold to brute force), and on the small set
+    // check_queries holds the shared grid to brute force too.
+    INFO("seeds 41-46");
+    const items big = make_items(41, 24'000, dvec3(0.0), dvec3(3.0), 0.01, 0.08, false);
+    const items small = make_items(42, 3'000, dvec3(-1.0), dvec3(1.0), 0.02, 0.2, true);
+    const items bigger = make_items(43, 40'000, dvec3(-2.0), dvec3(2.0), 0.02, 0.1, true);
+    for (unsigned ranks = 1; ranks <= 3; ++ranks) {
+        INFO(ranks << " processes");
+        // Unequal parts: the first process takes a fifth; with 3, the middle one none.
+        const auto split = [&](std::size_t n) {
+            std::vector<std::size_t> b(ranks + 1, n);
+            b[0] = 0;
+            if (ranks == 2) b[1] = n / 5;
+            if (ranks == 3) b[1] = b[2] = n / 5;
+            return b;
+        };
+        test::team_hall hall(ranks);
+        std::vector<hash_grid> grids(ranks);
+        std::uint64_t seed = 44;
+        for (const items* it : {&big, &small, &bigger}) {
+            const std::vector<std::string> failed = build_together(grids, hall, *it, split(it->centres.size()));
+            for (const std::string& f : failed) REQUIRE(f.empty());
+            const hash_grid one(it->centres, it->radii, 1);
+            dvec3 lo = it->centres[0], hi = it->centres[0];
+            for (const dvec3& c : it->centres)
+                if (is_finite(c)) lo = glm::min(lo, c), hi = glm::max(hi, c);
+            const auto queries = make_queries(seed++, *it, lo, hi, 0.2, 1'500);
+            check_same(grids, one, queries);
+            if (it == &small) check_queries(grids.back(), *it, queries); // brute force: the small set only
+            for (const hash_grid& g : grids) CHECK(g.cell_size() == one.cell_size());
+        }
+        CHECK(hall.grown() >= 3); // region 0, the entries' room and the items, at least once each
+    }
+}
+
+TEST_CASE("hash_grid: a shared build of no valid item lists none, and wrong bounds throw on every process", "[render][hash_grid][shared]") {
+    const items none{{dvec3(0.0), dvec3(1.0)}, {0.0, -1.0}};
+    test::team_hall hall(2);
+    std::vector<hash_grid> grids(2);
+    for (const std::string& f : build_together(grids, hall, none, {0, 1, 2})) CHECK(f.empty());
+    for (const hash_grid& g : grids) CHECK(g.candidates(dvec3(0.0)).empty());
+    CHECK(hall.grown() == 0); // nothing shared was needed
+    // Bounds that do not end at the item count: every process refuses, before any collective.
+    for (const std::string& f : build_together(grids, hall, none, {0, 1, 1})) CHECK_THAT(f, Catch::Contains("bounds"));
+}
+
+TEST_CASE("thread_team: a failure passed to sync makes every process throw the lowest rank's message", "[render][hash_grid][shared]") {
+    // The semantics build_shared relies on (its pass 1 catches, then syncs with the message).
+    test::team_hall hall(3);
+    std::vector<std::string> caught(3);
+    std::vector<std::thread> threads;
+    for (unsigned r = 0; r < 3; ++r)
+        threads.emplace_back([&, r] {
+            test::thread_team team(hall, r, 3);
+            try {
+                team.sync(r == 0 ? "" : "rank " + std::to_string(r) + " failed");
+            } catch (const std::exception& e) {
+                caught[r] = e.what();
+            }
+            team.sync({}); // and the team goes on: the next meeting is clean
+        });
+    for (auto& t : threads) t.join();
+    for (const std::string& c : caught) CHECK(c == "rank 1 failed");
 }

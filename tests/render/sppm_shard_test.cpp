@@ -10,7 +10,7 @@
 // owners merge in another order give other bits. Malformed parts (and a batch in two parts or in
 // none) are refused with an error, never read past their end. And the driver photon-render-mpi
 // uses (iterate_sharded, any_stops) over a blocking exchange between threads, with and without
-// tickets.
+// tickets, and with the ranks building each iteration's grid together (a grid_team).
 #include <photon/random/pcg32.hpp>
 #include <photon/render/sppm.hpp>
 #include <photon/render/sppm_shard.hpp>
@@ -19,6 +19,8 @@
 #include <photon/scene/plane.hpp>
 #include <photon/scene/scene.hpp>
 #include <photon/scene/sphere.hpp>
+
+#include "thread_team.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -433,4 +435,50 @@ TEST_CASE("sppm sharded: iterate_sharded over a blocking exchange, ranks stoppin
             CHECK(sent[k].camera > 0);
         }
     }
+}
+
+// The ranks build every iteration's hash grid together in memory they share (render/hash_grid.hpp,
+// `build_shared`; threads as the team, tests/render/thread_team.hpp) instead of each its own: the
+// same grid, so every rank ends with the one-process image; each rank on 1 or 2 threads. A grid
+// that left items out of their buckets loses their splats: a scatter that dropped every 50th item
+// of the second part failed here (and the bucket order is held to one build's in hash_grid_test).
+TEST_CASE("sppm sharded: the ranks' grid built together gives the one-process bits", "[render][sppm][shard]") {
+    const scene_t s = cornell();
+    sppm_renderer<scene_t> one(s, *s.view(), options(), shared(1));
+    for (int i = 0; i < iterations; ++i) one.iterate();
+    for (const unsigned ranks : {1u, 2u, 3u}) {
+        INFO(ranks << " ranks");
+        thread_exchange::hall h(ranks);
+        test::team_hall grid_hall(ranks);
+        std::vector<film> images(ranks);
+        std::vector<std::vector<double>> radii(ranks);
+        {
+            std::vector<std::jthread> pool;
+            for (unsigned k = 0; k < ranks; ++k)
+                pool.emplace_back([&, k] {
+                    thread_exchange e(h, k);
+                    test::thread_team team(grid_hall, k, ranks);
+                    sppm_renderer<scene_t> r(s, *s.view(), options(), shared(1 + k % 2));
+                    for (int i = 0; i < iterations; ++i) (void)iterate_sharded(r, e, &team);
+                    (void)gather_state(r, e);
+                    images[k] = r.image();
+                    radii[k] = r.radii();
+                });
+        }
+        for (unsigned k = 0; k < ranks; ++k) {
+            INFO("rank " << k);
+            CHECK(images[k] == one.image());
+            CHECK(radii[k] == one.radii());
+        }
+        CHECK(grid_hall.grown() >= 3); // the grid's three regions were the team's
+    }
+}
+
+TEST_CASE("sppm sharded: a grid team must match the shares", "[render][sppm][shard]") {
+    const scene_t s = cornell();
+    sppm_renderer<scene_t> r(s, *s.view(), options(), shared(1));
+    test::team_hall hall(2);
+    test::thread_team wrong(hall, 1, 2); // rank 1 of 2, for the share rank 0 of 1
+    const bytes camera = r.trace_camera({0, 1});
+    CHECK_THROWS_WITH(r.take_camera(std::vector<bytes>{camera}, wrong), Catch::Contains("grid team"));
 }

@@ -30,19 +30,62 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <exception>
 #include <limits>
 #include <span>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace photon {
+
+/// The processes that build one `hash_grid` together, in memory they share (ranks of one machine:
+/// photon/mpi/shared_team.hpp; threads in a test). Every process calls the members in the same
+/// order with the same arguments.
+class grid_team {
+public:
+    virtual ~grid_team() = default;
+    /// This process, 0 .. ranks() - 1.
+    [[nodiscard]] virtual unsigned rank() const noexcept = 0;
+    /// The processes.
+    [[nodiscard]] virtual unsigned ranks() const noexcept = 0;
+    /// Shared region k (0, 1 or 2) of at least `bytes` bytes, at an address this process can use
+    /// (its own mapping), aligned for any scalar. While it is large enough its bytes are kept and
+    /// nothing is exchanged; growing it (every process alike, since all ask the same) is
+    /// collective, and the grown region is new memory: its old bytes are lost, its old address
+    /// invalid. Throws on every process when one failed, or could not allocate.
+    [[nodiscard]] virtual std::byte* region(std::size_t k, std::size_t bytes) = 0;
+    /// Collective: a barrier after which every process sees what every process wrote to the
+    /// regions before it. When some process passes a `failure` (not empty: what went wrong),
+    /// every process throws, with the first failed process's message.
+    virtual void sync(std::string_view failure) = 0;
+};
 
 /// A hashed uniform grid of items with radii (see the file comment).
 class hash_grid {
 public:
     /// An empty grid.
     hash_grid() = default;
+    hash_grid(const hash_grid& o) { *this = o; }
+    hash_grid(hash_grid&&) noexcept = default; // the vectors' buffers move with the views into them
+    hash_grid& operator=(const hash_grid& o) {
+        if (this == &o) return *this;
+        lo_ = o.lo_, hi_ = o.hi_, qlo_ = o.qlo_, qhi_ = o.qhi_;
+        cell_ = o.cell_, per_cell_ = o.per_cell_, bits_ = o.bits_;
+        offsets_ = o.offsets_, items_ = o.items_, balls_ = o.balls_;
+        shared_ = o.shared_;
+        if (shared_) {
+            offsets_view_ = o.offsets_view_, items_view_ = o.items_view_, balls_view_ = o.balls_view_;
+        } else {
+            own_views(); // a copy's views are into its own vectors
+        }
+        return *this;
+    }
+    hash_grid& operator=(hash_grid&&) noexcept = default;
+    ~hash_grid() = default;
 
     /// The grid over items with centres `centres[i]` and radii `radii[i]`, built on `threads`
     /// threads (0: all; the grid is the same for any count); an item with a non-positive or
@@ -61,9 +104,11 @@ public:
         if (n >= std::numeric_limits<std::uint32_t>::max()) throw std::length_error("photon::hash_grid: 2^32 items or more");
         const std::size_t parts = std::min<std::size_t>(threads == 0 ? hardware_threads() : std::max(1u, threads),
                                                         std::max<std::size_t>(n / 4096, 1));
+        shared_ = false;
         if (!bound(centres, radii, n, parts)) {
             offsets_.clear(); // no buckets: every query is empty
             items_.clear();
+            own_views();
             return;
         }
         // A power of two >= n buckets, indexed by the top bits of a multiplicative hash (no division).
@@ -105,6 +150,7 @@ public:
                 for (const entry& e : cells_[t * parts + u].entries) items_[next[e.bucket]++] = e.item;
             }
         });
+        own_views();
     }
 
     /// Calls visit(i) for each item i that covers x, |x - c_i| < r_i, in increasing index order
@@ -113,7 +159,7 @@ public:
     template <class Visit>
     void covering(const dvec3& x, Visit&& visit) const {
         for (const std::uint32_t i : candidates(x)) {
-            const ball& b = balls_[i];
+            const ball& b = balls_view_[i];
             const dvec3 d = b.centre - x;
             if (glm::dot(d, d) < b.r2) visit(i);
         }
@@ -121,29 +167,148 @@ public:
 
     /// The items that may cover x (a superset, in increasing index order); empty when x is not finite.
     [[nodiscard]] std::span<const std::uint32_t> candidates(const dvec3& x) const noexcept {
-        if (offsets_.empty() || !is_finite(x)) return {};
+        if (offsets_view_ == nullptr || !is_finite(x)) return {};
         const auto c = cell_of(x);
         const std::size_t h = hash(c[0], c[1], c[2]);
-        return {items_.data() + offsets_[h], offsets_[h + 1] - offsets_[h]};
+        return {items_view_ + offsets_view_[h], offsets_view_[h + 1] - offsets_view_[h]};
+    }
+
+    /// Builds the grid over the items (as `build`) together with the other processes of `team`,
+    /// in the team's shared regions: every process passes the same items (each its own copy) and
+    /// the same `bounds` (team.ranks() + 1 increasing indices from 0 to the item count), and
+    /// process r hashes the items [bounds[r], bounds[r + 1]) and lists the items of its block of
+    /// buckets (the counting sort of `build` with a part a process), so each process does 1 / R
+    /// of the work and all of them query one grid. The buckets list the same items in the same
+    /// order as `build`'s: `covering` visits the same items. Collective (two `sync`s, and a third in
+    /// a build whose entries outgrow the last one's room); the grid reads the team's regions until
+    /// the next build. A process that fails makes every process throw, at the same sync (the
+    /// team's exception, with its message).
+    void build_shared(std::span<const dvec3> centres, std::span<const double> radii, std::span<const std::size_t> bounds,
+                      grid_team& team) {
+        const std::size_t n = std::min(centres.size(), radii.size());
+        const std::size_t parts = team.ranks(), t = team.rank();
+        // The same checks on every process (the same arguments): all throw, or none.
+        if (parts == 0 || t >= parts || bounds.size() != parts + 1 || bounds.front() != 0 || bounds.back() != n ||
+            !std::is_sorted(bounds.begin(), bounds.end()))
+            throw std::invalid_argument("photon::hash_grid::build_shared: bounds must be 0 <= ... <= n, one a process + 1");
+        if (n >= std::numeric_limits<std::uint32_t>::max()) throw std::length_error("photon::hash_grid: 2^32 items or more");
+        lo_ = hi_ = qlo_ = qhi_ = dvec3(0.0);
+        cell_ = per_cell_ = 0.0;
+        bits_ = 0;
+        shared_ = true;
+        offsets_view_ = nullptr, items_view_ = nullptr, balls_view_ = nullptr;
+        // Every process finds the bounds over all the items itself (min and max are exact: the
+        // same on all), so that each hashes its own items at once.
+        if (!bound(centres, radii, n, 1, false)) return; // no valid item, on every process: no buckets
+        while ((std::size_t(1) << bits_) < n) ++bits_;
+        const std::size_t buckets = std::size_t(1) << bits_;
+        // Region 0: the balls, each part's counts and the starts (sized by n, parts and buckets:
+        // the same on every process, and for every build of the same item count); then the
+        // entries each part lists for each owner (P x P sizes).
+        const std::size_t balls_at = 0, counts_at = balls_at + n * sizeof(ball);
+        const std::size_t offsets_at = counts_at + parts * buckets * sizeof(std::uint32_t);
+        const std::size_t sizes_at = (offsets_at + (buckets + 1) * sizeof(std::uint32_t) + 7) / 8 * 8;
+        std::byte* const r0 = team.region(0, sizes_at + parts * parts * sizeof(std::uint64_t));
+        ball* const balls = reinterpret_cast<ball*>(r0 + balls_at);
+        std::uint32_t* const counts = reinterpret_cast<std::uint32_t*>(r0 + counts_at);
+        std::uint32_t* const offsets = reinterpret_cast<std::uint32_t*>(r0 + offsets_at);
+        std::uint64_t* const sizes = reinterpret_cast<std::uint64_t*>(r0 + sizes_at); // [part][owner]
+        // Region 1: each part's entries, its owners' lists one after another, `room_` a part.
+        std::byte* r1 = team.region(1, parts * room_ * sizeof(entry));
+        const auto owner_of = [&](std::size_t h) { return parts == 1 ? 0 : (h * parts) >> bits_; };
+        const auto publish = [&](std::byte* region) { // this part's lists into its room
+            entry* to = reinterpret_cast<entry*>(region) + t * room_;
+            for (std::size_t u = 0; u < parts; ++u) {
+                const auto& list = lists_[u].entries;
+                if (!list.empty()) std::memcpy(static_cast<void*>(to), list.data(), list.size() * sizeof(entry));
+                to += list.size();
+            }
+        };
+        std::string failure;
+        try {
+            // Pass 1 over this part's items: its balls, its counts, its entries by owner.
+            if (lists_.size() != parts) lists_.resize(parts);
+            for (auto& l : lists_) l.entries.clear();
+            std::uint32_t* count = counts + t * buckets;
+            std::fill(count, count + buckets, 0u);
+            for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
+                balls[i] = {centres[i], radii[i] * radii[i]};
+                for_buckets(centres[i], radii[i], [&](std::size_t h) {
+                    lists_[owner_of(h)].entries.push_back({std::uint32_t(h), std::uint32_t(i)});
+                    ++count[h];
+                });
+            }
+            std::size_t mine = 0;
+            for (std::size_t u = 0; u < parts; ++u) mine += (sizes[t * parts + u] = lists_[u].entries.size());
+            if (mine <= room_) publish(r1);
+        } catch (const std::exception& e) {
+            failure = e.what();
+        } catch (...) {
+            failure = "an unknown exception";
+        }
+        if (!failure.empty()) failure = "photon::hash_grid::build_shared: " + failure;
+        team.sync(failure);
+        // Every part's sizes are in: all decide alike whether the rooms must grow, and the total.
+        std::size_t most = 0, total = 0;
+        for (std::size_t a = 0; a < parts; ++a) {
+            std::size_t part = 0;
+            for (std::size_t u = 0; u < parts; ++u) part += std::size_t(sizes[a * parts + u]);
+            most = std::max(most, part);
+            total += part;
+        }
+        if (total >= std::numeric_limits<std::uint32_t>::max())
+            throw std::length_error("photon::hash_grid: 2^32 (item, cell) entries or more");
+        if (most > room_) { // grown (collectively), and every part lists its entries again
+            room_ = std::max(most + most / 4, 2 * room_);
+            r1 = team.region(1, parts * room_ * sizeof(entry));
+            publish(r1);
+            team.sync({});
+        }
+        std::uint32_t* const items =
+            reinterpret_cast<std::uint32_t*>(team.region(2, std::max<std::size_t>(total, 1) * sizeof(std::uint32_t)));
+        // This process's block of buckets, [first(t), first(t + 1)): the buckets h with
+        // owner_of(h) = t. Its entries start after the blocks before it (the sizes say how many).
+        const auto first = [&](std::size_t u) { return (u * buckets + parts - 1) / parts; }; // ceil(u 2^bits / P)
+        std::size_t at = 0;
+        for (std::size_t u = 0; u < t; ++u)
+            for (std::size_t a = 0; a < parts; ++a) at += std::size_t(sizes[a * parts + u]);
+        // The starts of this block's buckets; each part's count there becomes its next slot, as in
+        // `build` (a bucket's counts are read by its owner only).
+        for (std::size_t b = first(t), b1 = first(t + 1); b < b1; ++b) {
+            offsets[b] = std::uint32_t(at);
+            for (std::size_t a = 0; a < parts; ++a) at += std::exchange(counts[a * buckets + b], std::uint32_t(at));
+        }
+        if (t + 1 == parts) offsets[buckets] = std::uint32_t(total);
+        // The scatter: every part's entries for this block, part by part, each in item order.
+        for (std::size_t a = 0; a < parts; ++a) {
+            const entry* from = reinterpret_cast<const entry*>(r1) + a * room_;
+            for (std::size_t u = 0; u < t; ++u) from += sizes[a * parts + u];
+            std::uint32_t* next = counts + a * buckets;
+            for (const entry* e = from, *end = from + sizes[a * parts + t]; e != end; ++e) items[next[e->bucket]++] = e->item;
+        }
+        team.sync({});
+        offsets_view_ = offsets, items_view_ = items, balls_view_ = balls;
     }
 
     /// The cell size (twice the largest radius; 0 when empty).
     [[nodiscard]] double cell_size() const noexcept { return cell_; }
 
 private:
-    /// The items' bounds and the cell size (twice the largest radius); false when no item is valid.
-    bool bound(std::span<const dvec3> centres, std::span<const double> radii, std::size_t n, std::size_t parts) {
+    /// The items' bounds and the cell size (twice the largest radius), and (`write_balls`) the
+    /// grid's own copy of the balls; false when no item is valid.
+    bool bound(std::span<const dvec3> centres, std::span<const double> radii, std::size_t n, std::size_t parts,
+               bool write_balls = true) {
         struct box {
             dvec3 lo{0.0}, hi{0.0};
             double largest = 0.0;
             bool any = false;
         };
         std::vector<box> boxes(parts);
-        balls_.resize(n);
+        if (write_balls) balls_.resize(n);
         each_part(parts, [&](std::size_t t) {
             box b; // local, written back once: neighbouring boxes share a cache line
             for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
-                balls_[i] = {centres[i], radii[i] * radii[i]}; // an invalid item is in no bucket: never read
+                if (write_balls) balls_[i] = {centres[i], radii[i] * radii[i]}; // an invalid item is in no bucket: never read
                 if (!valid(centres[i], radii[i])) continue;
                 b.largest = std::max(b.largest, radii[i]);
                 if (!b.any) b.lo = b.hi = centres[i];
@@ -167,6 +332,14 @@ private:
         // A denormal cell's inverse is capped, so that a product is never 0 x infinity.
         per_cell_ = std::min(1.0 / cell_, std::numeric_limits<double>::max());
         return true;
+    }
+
+    /// The queries read the grid's own arrays (after `build`).
+    void own_views() noexcept {
+        shared_ = false;
+        offsets_view_ = offsets_.empty() ? nullptr : offsets_.data();
+        items_view_ = items_.data();
+        balls_view_ = balls_.data();
     }
 
     /// Calls f(t) for t in [0, parts), on `parts` threads.
@@ -288,6 +461,15 @@ private:
     };
     std::vector<std::uint32_t> counts_; // parts x buckets: a range's count, then its next slot
     std::vector<entry_list> cells_;     // parts x parts: range t's entries in owner u's buckets, in item order
+    // What the queries read: the arrays above (`build`), or a team's regions (`build_shared`).
+    bool shared_ = false;
+    const std::uint32_t* offsets_view_ = nullptr; // nullptr: no buckets
+    const std::uint32_t* items_view_ = nullptr;
+    const ball* balls_view_ = nullptr;
+    // build_shared's: this process's entries by owner, and the room a part has for its entries in
+    // region 1 (the same on every process: grown alike).
+    std::vector<entry_list> lists_;
+    std::size_t room_ = 0;
 };
 
 } // namespace photon

@@ -206,48 +206,39 @@ public:
     void take_camera(sppm_parts parts)
         requires scene_with_materials<Scene>
     {
-        if (!camera_traced_) throw std::logic_error("sppm: take_camera before trace_camera");
-        timed(profile_.camera, [&] {
-            // The headers first (the parts must tile the film in order), then the parts on the threads:
-            // each writes only its own pixels.
-            std::vector<std::size_t> first(parts.size() + 1, 0);
-            for (std::size_t r = 0; r < parts.size(); ++r) {
-                wire_reader in(parts[r], "camera part " + std::to_string(r));
-                const auto at = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
-                if (at != first[r] || count > points_.size() - first[r]) in.fail("pixels out of order or range");
-                first[r + 1] = first[r] + count;
-            }
-            if (first.back() != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
-            if (parts.size() != share_.ranks) throw std::runtime_error("sppm: a camera part a process expected");
-            const auto& materials = scene_->materials();
-            parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
-                for (std::size_t r = begin; r < end; ++r) {
-                    if (r == share_.rank) continue;
-                    wire_reader in(parts[r], "camera part " + std::to_string(r));
-                    (void)in.get<std::uint64_t>();
-                    (void)in.get<std::uint64_t>();
-                    // The other processes' pixels go straight into the grid's inputs: only their
-                    // owners read their visible points.
-                    for (std::size_t p = first[r]; p < first[r + 1]; ++p) {
-                        const auto m = in.get<std::uint32_t>();
-                        if (m == no_point) {
-                            grid_inputs(p, nullptr, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0);
-                            continue;
-                        }
-                        if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
-                        const std::byte* at = in.view(camera_wire_bytes - sizeof(std::uint32_t)).data(); // one check a pixel
-                        double v[10];
-                        std::memcpy(v, at, sizeof v);
-                        if (!(v[9] > 0.0) || !std::isfinite(v[9])) in.fail("a radius not > 0");
-                        radius_[p] = v[9];
-                        grid_inputs(p, &materials[m], {v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]);
-                    }
-                    in.finish();
-                }
-            });
-        });
-        timed(profile_.grid, [&] { build_grid(); });
-        camera_taken_ = true;
+        take_camera_into(parts, nullptr);
+    }
+
+    /// Sharded step 2 (as above) for processes that share memory: the hash grid is built by all of
+    /// `team` together (`hash_grid::build_shared`, each process over its own pixels' visible
+    /// points, team.rank() being this process's rank), once, in the team's memory; collective, and
+    /// the grid reads that memory until the next iteration's `take_camera`.
+    void take_camera(sppm_parts parts, grid_team& team)
+        requires scene_with_materials<Scene>
+    {
+        take_camera_into(parts, &team);
+    }
+
+    /// The sharded steps on parts held as vectors (each a copy the caller keeps).
+    void take_camera(std::span<const std::vector<std::byte>> parts)
+        requires scene_with_materials<Scene>
+    {
+        const auto views = part_views(parts);
+        take_camera(sppm_parts(views));
+    }
+    void take_camera(std::span<const std::vector<std::byte>> parts, grid_team& team)
+        requires scene_with_materials<Scene>
+    {
+        const auto views = part_views(parts);
+        take_camera(sppm_parts(views), team);
+    }
+    void take_photons(std::span<const std::vector<std::byte>> parts) {
+        const auto views = part_views(parts);
+        take_photons(sppm_parts(views));
+    }
+    void take_state(std::span<const std::vector<std::byte>> parts) {
+        const auto views = part_views(parts);
+        take_state(sppm_parts(views));
     }
 
     /// Sharded step 3: this share's contiguous photon batches traced into splat logs, as bytes:
@@ -387,22 +378,6 @@ public:
         if (at != radius_.size()) throw std::runtime_error("sppm: the state parts do not cover the film");
     }
 
-    /// The sharded steps on parts held as vectors (each a copy the caller keeps).
-    void take_camera(std::span<const std::vector<std::byte>> parts)
-        requires scene_with_materials<Scene>
-    {
-        const auto views = part_views(parts);
-        take_camera(sppm_parts(views));
-    }
-    void take_photons(std::span<const std::vector<std::byte>> parts) {
-        const auto views = part_views(parts);
-        take_photons(sppm_parts(views));
-    }
-    void take_state(std::span<const std::vector<std::byte>> parts) {
-        const auto views = part_views(parts);
-        take_state(sppm_parts(views));
-    }
-
     /// Iterations run so far.
     [[nodiscard]] int iterations_done() const noexcept { return done_; }
     /// Sharded: the photons this process traced in its last `trace_photons`.
@@ -432,6 +407,61 @@ public:
     [[nodiscard]] const sppm_profile& profile() const noexcept { return profile_; }
 
 private:
+    /// take_camera's work; the grid built by `team` together when given, else by this process alone.
+    void take_camera_into(sppm_parts parts, grid_team* team)
+        requires scene_with_materials<Scene>
+    {
+        if (!camera_traced_) throw std::logic_error("sppm: take_camera before trace_camera");
+        if (team && (team->rank() != share_.rank || team->ranks() != share_.ranks))
+            throw std::logic_error("sppm: a grid team whose ranks are not the shares'");
+        timed(profile_.camera, [&] {
+            // The headers first (the parts must tile the film in order), then the parts on the threads:
+            // each writes only its own pixels.
+            std::vector<std::size_t> first(parts.size() + 1, 0);
+            for (std::size_t r = 0; r < parts.size(); ++r) {
+                wire_reader in(parts[r], "camera part " + std::to_string(r));
+                const auto at = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
+                if (at != first[r] || count > points_.size() - first[r]) in.fail("pixels out of order or range");
+                first[r + 1] = first[r] + count;
+            }
+            if (first.back() != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
+            if (parts.size() != share_.ranks) throw std::runtime_error("sppm: a camera part a process expected");
+            const auto& materials = scene_->materials();
+            parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t r = begin; r < end; ++r) {
+                    if (r == share_.rank) continue;
+                    wire_reader in(parts[r], "camera part " + std::to_string(r));
+                    (void)in.get<std::uint64_t>();
+                    (void)in.get<std::uint64_t>();
+                    // The other processes' pixels go straight into the grid's inputs: only their
+                    // owners read their visible points.
+                    for (std::size_t p = first[r]; p < first[r + 1]; ++p) {
+                        const auto m = in.get<std::uint32_t>();
+                        if (m == no_point) {
+                            grid_inputs(p, nullptr, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0);
+                            continue;
+                        }
+                        if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
+                        const std::byte* at = in.view(camera_wire_bytes - sizeof(std::uint32_t)).data(); // one check a pixel
+                        double v[10];
+                        std::memcpy(v, at, sizeof v);
+                        if (!(v[9] > 0.0) || !std::isfinite(v[9])) in.fail("a radius not > 0");
+                        radius_[p] = v[9];
+                        grid_inputs(p, &materials[m], {v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]);
+                    }
+                    in.finish();
+                }
+            });
+        });
+        timed(profile_.grid, [&] {
+            if (team)
+                grid_.build_shared(centres_, radii_, owner_bounds(), *team);
+            else
+                build_grid();
+        });
+        camera_taken_ = true;
+    }
+
     template <class F>
     static void timed(sppm_profile::stage& s, F&& f) {
         const auto w0 = std::chrono::steady_clock::now();

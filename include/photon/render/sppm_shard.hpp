@@ -162,9 +162,11 @@ struct sppm_sent {
     }
 };
 
-/// One SPPM iteration of `r` shared through `e` (see the file comment); collective.
+/// One SPPM iteration of `r` shared through `e` (see the file comment); collective. With a
+/// `team` (processes that share memory, team.rank() each one's rank), the processes build the
+/// iteration's hash grid together, once, instead of each its own (`sppm_renderer::take_camera`).
 template <class Renderer, class E>
-sppm_sent iterate_sharded(Renderer& r, E& e) {
+sppm_sent iterate_sharded(Renderer& r, E& e, grid_team* team = nullptr) {
     static_assert(sppm_exchange<E>, "photon::iterate_sharded: E must satisfy photon::sppm_exchange");
     const sppm_share s = e.share();
     sppm_sent sent;
@@ -176,7 +178,13 @@ sppm_sent iterate_sharded(Renderer& r, E& e) {
         wait = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         return parts;
     };
-    r.take_camera(round(r.trace_camera(s), sent.camera, sent.camera_wait));
+    {
+        const auto camera = round(r.trace_camera(s), sent.camera, sent.camera_wait);
+        if (team)
+            r.take_camera(camera, *team);
+        else
+            r.take_camera(camera);
+    }
     if constexpr (sppm_claiming_exchange<E>)
         r.take_photons(round(r.trace_photons(s, [&e](std::size_t batches) { return e.claim_batch(batches); }), sent.photons,
                              sent.photon_wait));
