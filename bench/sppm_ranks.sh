@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # SPPM on 2 MPI ranks x 1 thread against 1 rank x 1 thread (docs/performance.md, "SPPM on several
 # processes"): the issue's "2 ranks >= 1.8x one" for SPPM, and the bytes a rank sends.
-#   bench/sppm_ranks.sh BUILD_DIR [REPEATS=5] [ITERATIONS=16] [-- MORE photon-render ARGS]
+#   [FILM=WxH] bench/sppm_ranks.sh BUILD_DIR [REPEATS=5] [ITERATIONS=16] [-- MORE ARGS]
 # Runs `mpirun -n 1` and `mpirun -n 2` of BUILD_DIR/examples/photon-render-mpi --method sppm on
-# mirror-caustic (160 x 120, ITERATIONS iterations of 10^5 photons, r0 0.1, --threads 1; the
+# mirror-caustic (FILM, 160x120 by default; ITERATIONS iterations of 10^5 photons, r0 0.1,
+# --threads 1; MORE ARGS are photon-render's, other than the film's size; the
 # first iteration takes ~1.4x a later one on 2 ranks, 1.2x on one: buffers and the shared window
 # grown, pages faulted in, so a longer run shows the iterations' own speed-up) REPEATS times in
 # turns (1, 2, 2 with the rounds as MPI messages, two 1-rank runs at once, 1, 2, ...) so a change of
@@ -28,6 +29,12 @@ repeats=5 iterations=16
 case $repeats in ''|*[!0-9]*|0) echo "sppm_ranks.sh: REPEATS must be a whole number >= 1, got '$repeats'" >&2; exit 2;; esac
 case $iterations in ''|*[!0-9]*|0) echo "sppm_ranks.sh: ITERATIONS must be a whole number >= 1, got '$iterations'" >&2; exit 2;; esac
 bin=$build/examples/photon-render-mpi
+film=${FILM:-160x120}
+width=${film%x*} height=${film#*x}
+case $film in *x*) ;; *) width="";; esac
+for v in "$width" "$height"; do
+  case $v in ''|*[!0-9]*|0) echo "sppm_ranks.sh: FILM must be WxH (whole numbers >= 1), got '$film'" >&2; exit 2;; esac
+done
 scene=$(dirname "$0")/../scenes/mirror-caustic.txt
 mpirun=(mpirun --oversubscribe)
 [ "$(id -u)" = 0 ] && mpirun+=(--allow-run-as-root)
@@ -40,7 +47,7 @@ same=yes
 for ((i = 0; i < repeats; ++i)); do
   for k in 1 2 2m; do # 2m: 2 ranks, the rounds as MPI messages
     n=${k%m}; rounds=shared; [ "$k" = 2m ] && rounds=messages
-    { time PHOTON_MPI_ROUNDS=$rounds "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width 160 --height 120 --iterations "$iterations" \
+    { time PHOTON_MPI_ROUNDS=$rounds "${mpirun[@]}" -n "$n" "$bin" "$scene" --method sppm --width "$width" --height "$height" --iterations "$iterations" \
         --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/n$k.pfm" "$@" > "$tmp/log" ; } 2> "$tmp/time"
     read -r r u s < <(tail -n 1 "$tmp/time") # time's line comes last, after any warning of mpirun's
     g=$(sed -n 's/^render   sppm .* in \([0-9.]*\) s .*/\1/p' "$tmp/log")
@@ -55,7 +62,7 @@ for ((i = 0; i < repeats; ++i)); do
   # bound to a core, since two mpiruns would each bind their rank to core 0.
   { time { pids=()
     for k in a b; do
-      "${mpirun[@]}" --bind-to none -n 1 "$bin" "$scene" --method sppm --width 160 --height 120 --iterations "$iterations" \
+      "${mpirun[@]}" --bind-to none -n 1 "$bin" "$scene" --method sppm --width "$width" --height "$height" --iterations "$iterations" \
         --photons-per-iteration 100000 --radius 0.1 --threads 1 --no-progress --out "$tmp/p$k.pfm" "$@" > "$tmp/log$k" 2>&1 &
       pids+=($!)
     done; failed=0; wait "${pids[0]}" || failed=1; wait "${pids[1]}" || failed=1; } ; } 2> "$tmp/time"
@@ -69,7 +76,7 @@ median() { tr ' ' '\n' | sed '/^$/d' | sort -g | awk '{a[NR] = $1} END {print a[
 w1=$(echo "${wall[1]}" | median); w2=$(echo "${wall[2]}" | median); wm=$(echo "${wall[2m]}" | median)
 c1=$(echo "${cpu[1]}" | median); c2=$(echo "${cpu[2]}" | median); cm=$(echo "${cpu[2m]}" | median)
 g1=$(echo "${stage[1]}" | median); g2=$(echo "${stage[2]}" | median); gm=$(echo "${stage[2m]}" | median)
-echo "$iterations iterations a run"
+echo "$iterations iterations a run, film $width x $height"
 echo "median of $repeats, 1 rank:  $w1 s wall, $c1 s cpu, render stage $g1 s"
 echo "median of $repeats, 2 ranks: $w2 s wall, $c2 s cpu, render stage $g2 s (rounds through shared memory)"
 echo "median of $repeats, 2 ranks: $wm s wall, $cm s cpu, render stage $gm s (rounds as MPI messages)"

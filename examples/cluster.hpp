@@ -7,6 +7,7 @@
 // Every method but rank/ranks/root/rows is a collective under MPI: call them on every rank, in
 // the same order; a failure goes through `fail` (this rank's) or `failed` (another rank's).
 #include <photon/render/film.hpp>
+#include <photon/render/hash_grid.hpp>
 #include <photon/trace/batch_sharing.hpp>
 
 #include <cstddef>
@@ -46,6 +47,9 @@ public:
     /// Collective: every process's bytes in rank order, to every process, as views valid until
     /// the next call (under MPI: in memory the ranks share, when they run on one machine).
     [[nodiscard]] virtual std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) = 0;
+    /// The processes as a `grid_team` when they share memory (SPPM's grid built once, together),
+    /// else null.
+    [[nodiscard]] virtual grid_team* team() noexcept = 0;
     /// This process's rows of a film `height` high: (first, count).
     [[nodiscard]] virtual std::pair<int, int> rows(int height) const noexcept = 0;
     /// Collective: the root's film gets every process's rows.
@@ -79,6 +83,7 @@ public:
         part_ = bytes_;
         return {&part_, 1};
     }
+    [[nodiscard]] grid_team* team() noexcept override { return nullptr; } // one process: its own grid
     [[nodiscard]] std::pair<int, int> rows(int height) const noexcept override { return {0, height}; }
     void gather_rows(film&) override {}
     void root_writes(const std::function<void()>& write) override { write(); }

@@ -41,6 +41,7 @@ public:
     [[nodiscard]] std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) override {
         return group_.gather_views(mine);
     }
+    [[nodiscard]] grid_team* team() noexcept override { return group_.team(); }
     [[nodiscard]] std::pair<int, int> rows(int height) const noexcept override { return group_.rows(height); }
     void gather_rows(film& f) override { group_.gather_rows(f); }
     void root_writes(const std::function<void()>& write) override { group_.root_writes(write); }

@@ -281,7 +281,8 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
             photon::sppm_renderer renderer(scene, view, how.sppm, how.shared);
             // Several ranks: each iteration shared through the cluster's all-gather (render/sppm_shard.hpp),
             // after a round in which the ranks agree whether one was interrupted; the photon
-            // batches handed out from the cluster's tickets as the ranks come free.
+            // batches handed out from the cluster's tickets as the ranks come free; the grid built
+            // by the ranks together when they share memory (the cluster's team).
             const bool shared_run = processes.ranks() > 1;
             if (shared_run) processes.start_tickets();
             photon::ticketed_exchange exchange(
@@ -301,7 +302,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                     break;
                 }
                 if (shared_run) {
-                    sent += photon::iterate_sharded(renderer, exchange);
+                    sent += photon::iterate_sharded(renderer, exchange, processes.team());
                 } else {
                     renderer.iterate();
                 }

@@ -7,12 +7,17 @@
 // (tests/render/sppm_shard_test.cpp shows that parts merged out of rank order give other bits): a
 // share that is not {rank, ranks}, a gather that does not return the parts in rank order, and a
 // part cut or mixed up on the way. Also checked: the exchange's share, and that a rank that finds
-// a difference fails every rank (process_group::fail), so mpirun exits non-zero.
+// a difference fails every rank (process_group::fail), so mpirun exits non-zero. On one machine
+// the ranks build each iteration's grid together (group.team(), photon/mpi/shared_team.hpp).
 //   sppm_rank_exchange [THREADS]      (a rank's threads; default 1)
 //   sppm_rank_exchange draw BAD OUT   (rank_fails.cmake's form: rank BAD throws at its 2nd batch
 //                                      ticket, in iteration 0 or 1, while the others go on
 //                                      drawing; every rank must then stop with its message, exit
 //                                      non-zero, and never hang; OUT is never written)
+//   sppm_rank_exchange camera BAD OUT (the same, but rank BAD finds the last rank's camera part of
+//                                      iteration 1 cut short, and throws decoding it, while the
+//                                      others go on into the grid they build together: they must
+//                                      meet its failure there)
 #include <photon/mpi/process_group.hpp>
 #include <photon/mpi/sppm_exchange.hpp>
 #include <photon/render/sppm.hpp>
@@ -23,11 +28,15 @@
 #include <photon/scene/scene.hpp>
 #include <photon/scene/sphere.hpp>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <exception>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace {
 
@@ -50,18 +59,30 @@ photon::render_options shared(unsigned threads) {
     return s;
 }
 
-/// The ranks' exchange, but rank `bad` throws at its 2nd ticket: every rank draws at least one (its
-/// closing ticket) an iteration, so that is reached, in iteration 0 or 1 (`bad` past the ranks: nobody).
+/// The ranks' exchange, but on rank `bad` (past the ranks: nobody), by `how`: "draw" throws at its
+/// 2nd ticket (every rank draws at least one, its closing ticket, an iteration, so that is reached
+/// in iteration 0 or 1); "camera" cuts the last part of its 3rd round (iteration 1's camera round)
+/// to 10 bytes, so that its take_camera throws.
 struct failing_exchange : photon::mpi::sppm_rank_exchange {
-    failing_exchange(photon::mpi::sppm_rank_exchange e, bool fails) : photon::mpi::sppm_rank_exchange(std::move(e)), fails_(fails) {}
+    failing_exchange(photon::mpi::sppm_rank_exchange e, bool fails, std::string how)
+        : photon::mpi::sppm_rank_exchange(std::move(e)), fails_(fails), how_(std::move(how)) {}
     [[nodiscard]] std::size_t claim_batch(std::size_t batches) {
-        if (fails_ && ++draws_ == 2) throw std::runtime_error("injected failure while drawing batches");
+        if (fails_ && how_ == "draw" && ++draws_ == 2) throw std::runtime_error("injected failure while drawing batches");
         return photon::mpi::sppm_rank_exchange::claim_batch(batches);
+    }
+    [[nodiscard]] photon::sppm_parts all_gather(std::span<const std::byte> mine) {
+        const photon::sppm_parts parts = photon::mpi::sppm_rank_exchange::all_gather(mine);
+        if (!fails_ || how_ != "camera" || ++rounds_ != 3) return parts;
+        cut_.assign(parts.begin(), parts.end());
+        cut_.back() = cut_.back().first(std::min<std::size_t>(10, cut_.back().size()));
+        return cut_;
     }
 
 private:
     bool fails_;
-    int draws_ = 0;
+    std::string how_;
+    int draws_ = 0, rounds_ = 0;
+    std::vector<std::span<const std::byte>> cut_;
 };
 
 } // namespace
@@ -71,8 +92,9 @@ int main(int argc, char** argv) {
     photon::mpi::process_group group(mpi);
     const std::string me = "sppm_rank_exchange: rank " + std::to_string(group.rank()) + " of " + std::to_string(group.ranks());
     try {
-        const bool draw = argc > 1 && std::string(argv[1]) == "draw";
-        if (draw && argc != 4) throw std::runtime_error("usage: sppm_rank_exchange draw BAD OUT");
+        const std::string how = argc > 1 ? argv[1] : "";
+        const bool draw = how == "draw" || how == "camera";
+        if (draw && argc != 4) throw std::runtime_error("usage: sppm_rank_exchange draw|camera BAD OUT");
         const unsigned threads = argc > 1 && !draw ? unsigned(std::stoul(argv[1])) : 1u;
         const unsigned bad = draw ? unsigned(std::stoul(argv[2])) : group.ranks();
         const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/cornell-glass.txt"));
@@ -83,12 +105,12 @@ int main(int argc, char** argv) {
         if (!(alone.image().mean().x > 0.0)) throw std::runtime_error("the one-process image is black: nothing to compare");
 
         photon::sppm_renderer<scene_t> sharded(scene, *scene.view(), options(), shared(threads));
-        failing_exchange exchange(photon::mpi::make_sppm_exchange(group), group.rank() == bad);
+        failing_exchange exchange(photon::mpi::make_sppm_exchange(group), group.rank() == bad, how);
         const photon::sppm_share s = exchange.share();
         if (s.rank != group.rank() || s.ranks != group.ranks())
             throw std::runtime_error("the exchange's share is {" + std::to_string(s.rank) + ", " + std::to_string(s.ranks) + "}");
         std::size_t photon_bytes = 0;
-        for (int i = 0; i < iterations; ++i) photon_bytes += photon::iterate_sharded(sharded, exchange).photons;
+        for (int i = 0; i < iterations; ++i) photon_bytes += photon::iterate_sharded(sharded, exchange, group.team()).photons;
         (void)photon::gather_state(sharded, exchange);
 
         if (sharded.iterations_done() != iterations) throw std::runtime_error("iterations done: " + std::to_string(sharded.iterations_done()));

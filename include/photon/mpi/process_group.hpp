@@ -13,6 +13,7 @@
 #include <photon/mpi/environment.hpp>
 #include <photon/mpi/shared_counter.hpp>
 #include <photon/mpi/shared_rounds.hpp>
+#include <photon/mpi/shared_team.hpp>
 #include <photon/render/film.hpp>
 #include <photon/trace/batch_sharing.hpp>
 
@@ -30,8 +31,9 @@
 namespace photon::mpi {
 
 /// How `process_group::gather_views` moves its bytes: through memory the ranks share when they
-/// all run on one machine (`automatic`, shared_rounds.hpp), or always by MPI messages
-/// (`messages`: MPI_Allgatherv, what ranks on several machines use anyway).
+/// all run on one machine (`automatic`, shared_rounds.hpp; and then `team()` builds SPPM's grid
+/// there too, shared_team.hpp), or always by MPI messages (`messages`: MPI_Allgatherv, what ranks
+/// on several machines use anyway, and no team).
 enum class round_transport { automatic, messages };
 
 /// The ranks of MPI_COMM_WORLD working on one job (see the file comment).
@@ -45,8 +47,10 @@ public:
         int most[2] = {0, 0};
         detail::checked(MPI_Allreduce(mine, most, 2, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
         if (most[0] != -most[1]) throw std::invalid_argument("photon::mpi::process_group: the ranks asked for different round transports");
-        if (transport == round_transport::automatic && ranks_ > 1 && on_one_machine(comm_))
+        if (transport == round_transport::automatic && ranks_ > 1 && on_one_machine(comm_)) {
             shared_ = std::make_unique<shared_rounds>(comm_);
+            team_ = std::make_unique<shared_team>(comm_);
+        }
     }
 
     [[nodiscard]] unsigned rank() const noexcept { return rank_; }
@@ -101,6 +105,9 @@ public:
     }
     /// Whether `gather_views` goes through shared memory.
     [[nodiscard]] bool shares_memory() const noexcept { return shared_ != nullptr; }
+    /// The ranks as a `grid_team` (shared_team.hpp), when they share memory (`shares_memory`);
+    /// else null. For `iterate_sharded(renderer, exchange, group.team())`.
+    [[nodiscard]] grid_team* team() noexcept { return team_.get(); }
 
     /// This rank's rows of a film `height` rows high: (first, count).
     [[nodiscard]] std::pair<int, int> rows(int height) const noexcept {
@@ -140,7 +147,8 @@ private:
     unsigned rank_, ranks_;
     std::unique_ptr<batch_exchange> exchange_;
     std::unique_ptr<shared_counter> tickets_; // freed (a collective) before exchange_, as every rank does
-    std::unique_ptr<shared_rounds> shared_;   // freed (a collective) first, on every rank alike
+    std::unique_ptr<shared_rounds> shared_;   // freed (a collective) after the team, on every rank alike
+    std::unique_ptr<shared_team> team_;       // freed (a collective) first, on every rank alike
     std::vector<std::byte> all_;              // gather_views' bytes by messages
     std::vector<std::size_t> sizes_;
     std::vector<std::span<const std::byte>> parts_;
