@@ -21,7 +21,12 @@
 ///   its candidates' balls from one dense array instead of from the caller's records; with the
 ///   visible points' splat data in a line of their own (sppm_events.hpp, `splat_point`), SPPM's
 ///   photon stage took 7 % less time on one thread, and its 2-thread run less extra processor
-///   time (docs/performance.md, "The splat's reads").
+///   time (docs/performance.md, "The splat's reads");
+/// - processes that share memory can build one grid together (`build_shared` over a `grid_team`):
+///   the same counting sort with a part a process, its arrays in the team's regions, so that the
+///   ranks of one machine build an SPPM iteration's grid once instead of once each (at 640 x 480 the
+///   2-rank render stage took 0.91-0.95 of the time; at 160 x 120 no change, since the grid's lines
+///   then come from the other core's cache: docs/performance.md, "The grid built once a machine").
 #include <photon/core/parallel.hpp>
 #include <photon/math/vec.hpp>
 
@@ -62,6 +67,8 @@ public:
     /// regions before it. When some process passes a `failure` (not empty: what went wrong),
     /// every process throws, with the first failed process's message.
     virtual void sync(std::string_view failure) = 0;
+    // A team's regions hold one grid: the last one built through it (a second grid built through
+    // the same team overwrites the first's arrays).
 };
 
 /// A hashed uniform grid of items with radii (see the file comment).
@@ -69,23 +76,6 @@ class hash_grid {
 public:
     /// An empty grid.
     hash_grid() = default;
-    hash_grid(const hash_grid& o) { *this = o; }
-    hash_grid(hash_grid&&) noexcept = default; // the vectors' buffers move with the views into them
-    hash_grid& operator=(const hash_grid& o) {
-        if (this == &o) return *this;
-        lo_ = o.lo_, hi_ = o.hi_, qlo_ = o.qlo_, qhi_ = o.qhi_;
-        cell_ = o.cell_, per_cell_ = o.per_cell_, bits_ = o.bits_;
-        offsets_ = o.offsets_, items_ = o.items_, balls_ = o.balls_;
-        shared_ = o.shared_;
-        if (shared_) {
-            offsets_view_ = o.offsets_view_, items_view_ = o.items_view_, balls_view_ = o.balls_view_;
-        } else {
-            own_views(); // a copy's views are into its own vectors
-        }
-        return *this;
-    }
-    hash_grid& operator=(hash_grid&&) noexcept = default;
-    ~hash_grid() = default;
 
     /// The grid over items with centres `centres[i]` and radii `radii[i]`, built on `threads`
     /// threads (0: all; the grid is the same for any count); an item with a non-positive or
@@ -108,7 +98,6 @@ public:
         if (!bound(centres, radii, n, parts)) {
             offsets_.clear(); // no buckets: every query is empty
             items_.clear();
-            own_views();
             return;
         }
         // A power of two >= n buckets, indexed by the top bits of a multiplicative hash (no division).
@@ -150,7 +139,6 @@ public:
                 for (const entry& e : cells_[t * parts + u].entries) items_[next[e.bucket]++] = e.item;
             }
         });
-        own_views();
     }
 
     /// Calls visit(i) for each item i that covers x, |x - c_i| < r_i, in increasing index order
@@ -158,8 +146,9 @@ public:
     /// what a caller testing `candidates(x)` itself would compute.
     template <class Visit>
     void covering(const dvec3& x, Visit&& visit) const {
+        const ball* const balls = shared_ ? balls_view_ : balls_.data();
         for (const std::uint32_t i : candidates(x)) {
-            const ball& b = balls_view_[i];
+            const ball& b = balls[i];
             const dvec3 d = b.centre - x;
             if (glm::dot(d, d) < b.r2) visit(i);
         }
@@ -167,10 +156,11 @@ public:
 
     /// The items that may cover x (a superset, in increasing index order); empty when x is not finite.
     [[nodiscard]] std::span<const std::uint32_t> candidates(const dvec3& x) const noexcept {
-        if (offsets_view_ == nullptr || !is_finite(x)) return {};
+        const std::uint32_t* const offsets = shared_ ? offsets_view_ : (offsets_.empty() ? nullptr : offsets_.data());
+        if (offsets == nullptr || !is_finite(x)) return {};
         const auto c = cell_of(x);
         const std::size_t h = hash(c[0], c[1], c[2]);
-        return {items_view_ + offsets_view_[h], offsets_view_[h + 1] - offsets_view_[h]};
+        return {(shared_ ? items_view_ : items_.data()) + offsets[h], offsets[h + 1] - offsets[h]};
     }
 
     /// Builds the grid over the items (as `build`) together with the other processes of `team`,
@@ -334,14 +324,6 @@ private:
         return true;
     }
 
-    /// The queries read the grid's own arrays (after `build`).
-    void own_views() noexcept {
-        shared_ = false;
-        offsets_view_ = offsets_.empty() ? nullptr : offsets_.data();
-        items_view_ = items_.data();
-        balls_view_ = balls_.data();
-    }
-
     /// Calls f(t) for t in [0, parts), on `parts` threads.
     template <class F>
     static void each_part(std::size_t parts, F&& f) {
@@ -461,7 +443,8 @@ private:
     };
     std::vector<std::uint32_t> counts_; // parts x buckets: a range's count, then its next slot
     std::vector<entry_list> cells_;     // parts x parts: range t's entries in owner u's buckets, in item order
-    // What the queries read: the arrays above (`build`), or a team's regions (`build_shared`).
+    // What the queries read: the arrays above (`build`), or a team's regions (`build_shared`:
+    // these views, valid until the team's next build).
     bool shared_ = false;
     const std::uint32_t* offsets_view_ = nullptr; // nullptr: no buckets
     const std::uint32_t* items_view_ = nullptr;

@@ -46,7 +46,10 @@
 /// in batch order (the parts list their batches), and updates them. So each owner merges its
 /// pixels' splats in the order one process does, whoever traced which batch, and holds their
 /// one-process state; `own_state` / `take_state` (one round, before an image) give every process
-/// every pixel's. The transport (MPI, or threads in a test) is the caller's; nothing here knows it.
+/// every pixel's. Processes that share memory may pass a `grid_team` to `take_camera`
+/// (hash_grid.hpp): they then build the iteration's grid once, together, each over its own pixels,
+/// instead of each the whole grid. The transport (MPI, or threads in a test) is the caller's;
+/// nothing here knows it.
 #include <photon/core/parallel.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/math/ray.hpp>
