@@ -189,7 +189,7 @@ public:
         offsets_view_ = nullptr, items_view_ = nullptr, balls_view_ = nullptr;
         // Every process finds the bounds over all the items itself (min and max are exact: the
         // same on all), so that each hashes its own items at once.
-        if (!bound(centres, radii, n, 1, false)) return; // no valid item, on every process: no buckets
+        if (!bound<false>(centres, radii, n, 1)) return; // no valid item, on every process: no buckets
         while ((std::size_t(1) << bits_) < n) ++bits_;
         const std::size_t buckets = std::size_t(1) << bits_;
         // Region 0: the balls, each part's counts and the starts (sized by n, parts and buckets:
@@ -286,19 +286,19 @@ public:
 private:
     /// The items' bounds and the cell size (twice the largest radius), and (`write_balls`) the
     /// grid's own copy of the balls; false when no item is valid.
-    bool bound(std::span<const dvec3> centres, std::span<const double> radii, std::size_t n, std::size_t parts,
-               bool write_balls = true) {
+    template <bool write_balls = true>
+    bool bound(std::span<const dvec3> centres, std::span<const double> radii, std::size_t n, std::size_t parts) {
         struct box {
             dvec3 lo{0.0}, hi{0.0};
             double largest = 0.0;
             bool any = false;
         };
         std::vector<box> boxes(parts);
-        if (write_balls) balls_.resize(n);
+        if constexpr (write_balls) balls_.resize(n);
         each_part(parts, [&](std::size_t t) {
             box b; // local, written back once: neighbouring boxes share a cache line
             for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
-                if (write_balls) balls_[i] = {centres[i], radii[i] * radii[i]}; // an invalid item is in no bucket: never read
+                if constexpr (write_balls) balls_[i] = {centres[i], radii[i] * radii[i]}; // an invalid item is in no bucket: never read
                 if (!valid(centres[i], radii[i])) continue;
                 b.largest = std::max(b.largest, radii[i]);
                 if (!b.any) b.lo = b.hi = centres[i];
