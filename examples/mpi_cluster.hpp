@@ -16,9 +16,10 @@ namespace photon::examples {
 /// MPI ranks (see the file comment).
 class mpi_cluster final : public cluster {
 public:
+    /// `grid_together`: SPPM's grid built by the ranks together when they share memory (`team`).
     mpi_cluster(const mpi::environment& env, std::string program,
-                mpi::round_transport transport = mpi::round_transport::automatic)
-        : group_(env, transport), program_(std::move(program)) {
+                mpi::round_transport transport = mpi::round_transport::automatic, bool grid_together = true)
+        : group_(env, transport), program_(std::move(program)), grid_together_(grid_together) {
         if (!group_.root()) (void)std::freopen("/dev/null", "w", stdout);
     }
     [[nodiscard]] unsigned rank() const noexcept override { return group_.rank(); }
@@ -41,7 +42,7 @@ public:
     [[nodiscard]] std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) override {
         return group_.gather_views(mine);
     }
-    [[nodiscard]] grid_team* team() noexcept override { return group_.team(); }
+    [[nodiscard]] grid_team* team() noexcept override { return grid_together_ ? group_.team() : nullptr; }
     [[nodiscard]] std::pair<int, int> rows(int height) const noexcept override { return group_.rows(height); }
     void gather_rows(film& f) override { group_.gather_rows(f); }
     void root_writes(const std::function<void()>& write) override { group_.root_writes(write); }
@@ -51,6 +52,7 @@ public:
 private:
     mpi::process_group group_;
     std::string program_;
+    bool grid_together_;
 };
 
 } // namespace photon::examples
