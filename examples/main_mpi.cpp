@@ -13,27 +13,32 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string_view>
+
+namespace {
+
+/// Environment variable `name`: `first` when unset; nothing, after saying so, when it is neither
+/// `first` nor `second`.
+std::optional<std::string_view> either(const char* name, std::string_view first, std::string_view second) {
+    const char* value = std::getenv(name);
+    const std::string_view v = value ? value : first;
+    if (v == first || v == second) return v;
+    std::fprintf(stderr, "%s: %s: expected %.*s or %.*s, got '%s'\n", photon::examples::program_name, name,
+                 int(first.size()), first.data(), int(second.size()), second.data(), value);
+    return std::nullopt;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     const photon::mpi::environment mpi(argc, argv);
-    const char* rounds = std::getenv("PHOTON_MPI_ROUNDS");
-    const std::string_view how = rounds ? rounds : "shared";
-    if (how != "shared" && how != "messages") {
-        std::fprintf(stderr, "%s: PHOTON_MPI_ROUNDS: expected shared or messages, got '%s'\n", photon::examples::program_name,
-                     rounds);
-        return 2;
-    }
-    const char* grid = std::getenv("PHOTON_MPI_GRID");
-    const std::string_view built = grid ? grid : "together";
-    if (built != "together" && built != "apart") {
-        std::fprintf(stderr, "%s: PHOTON_MPI_GRID: expected together or apart, got '%s'\n", photon::examples::program_name,
-                     grid);
-        return 2;
-    }
+    const auto rounds = either("PHOTON_MPI_ROUNDS", "shared", "messages");
+    const auto grid = either("PHOTON_MPI_GRID", "together", "apart");
+    if (!rounds || !grid) return 2;
     photon::examples::mpi_cluster processes(mpi, photon::examples::program_name,
-                                            how == "messages" ? photon::mpi::round_transport::messages
-                                                              : photon::mpi::round_transport::automatic,
-                                            built == "together");
+                                            *rounds == "messages" ? photon::mpi::round_transport::messages
+                                                                  : photon::mpi::round_transport::automatic,
+                                            *grid == "together");
     return photon::examples::program_main(argc, argv, processes);
 }
