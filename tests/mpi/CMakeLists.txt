@@ -67,22 +67,21 @@ if(TARGET photon-render-mpi)
                   --method sppm --width 64 --height 48 --iterations 3 --photons-per-iteration 20000 --radius 0.15
                   --checkpoint 2 --threads 1 --no-progress --out @OUT@/sppm.pfm)
   set_tests_properties(mpi.render.sppm.n3.messages PROPERTIES ENVIRONMENT "${mpi_test_environment};PHOTON_MPI_ROUNDS=messages")
-  # a transport it does not know: exit 2 on every rank, naming the variable
-  add_test(NAME mpi.render.rounds_unknown
-           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=2 -DPROGRAM=$<TARGET_FILE:photon-render-mpi>
-                   "-DMESSAGE=PHOTON_MPI_ROUNDS: expected shared or messages, got 'fast'" -DWORK=${work}/rounds_unknown
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/every_rank_refuses.cmake)
-  set_tests_properties(mpi.render.rounds_unknown PROPERTIES TIMEOUT 60 ENVIRONMENT "${mpi_test_environment};PHOTON_MPI_ROUNDS=fast")
+  # a switch of main_mpi.cpp set to a value it does not know: exit 2 on every rank, naming the variable
+  function(photon_mpi_refuses name variable value expected)
+    add_test(NAME mpi.render.${name}
+             COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=2 -DPROGRAM=$<TARGET_FILE:photon-render-mpi>
+                     "-DMESSAGE=${variable}: expected ${expected}, got '${value}'" -DWORK=${work}/${name}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/every_rank_refuses.cmake)
+    set_tests_properties(mpi.render.${name} PROPERTIES TIMEOUT 60 ENVIRONMENT "${mpi_test_environment};${variable}=${value}")
+  endfunction()
+  photon_mpi_refuses(rounds_unknown PHOTON_MPI_ROUNDS fast "shared or messages")
+  photon_mpi_refuses(grid_unknown PHOTON_MPI_GRID shared "together or apart")
   # each rank its own grid although the ranks share memory (PHOTON_MPI_GRID=apart): the same bytes
   photon_mpi_same(render.sppm.n2.grid_apart 2 photon-render photon-render-mpi ${scenes}/mirror-caustic.txt
                   --method sppm --width 64 --height 48 --iterations 3 --photons-per-iteration 20000 --radius 0.15
                   --threads 1 --no-progress --out @OUT@/sppm.pfm)
   set_tests_properties(mpi.render.sppm.n2.grid_apart PROPERTIES ENVIRONMENT "${mpi_test_environment};PHOTON_MPI_GRID=apart")
-  add_test(NAME mpi.render.grid_unknown
-           COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=2 -DPROGRAM=$<TARGET_FILE:photon-render-mpi>
-                   "-DMESSAGE=PHOTON_MPI_GRID: expected together or apart, got 'shared'" -DWORK=${work}/grid_unknown
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/every_rank_refuses.cmake)
-  set_tests_properties(mpi.render.grid_unknown PROPERTIES TIMEOUT 60 ENVIRONMENT "${mpi_test_environment};PHOTON_MPI_GRID=shared")
   # batches of 333 photons handed out to 2 ranks (61 a 20,000-photon iteration, the last one short)
   photon_mpi_same(render.sppm.n2.batch 2 photon-render photon-render-mpi ${scenes}/mirror-caustic.txt
                   --method sppm --width 64 --height 48 --iterations 3 --photons-per-iteration 20000 --radius 0.15
