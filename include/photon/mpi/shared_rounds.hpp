@@ -34,6 +34,58 @@
 
 namespace photon::mpi {
 
+namespace detail {
+/// Collective: a shared-memory window over `comm` with `mine` bytes in this rank's block (each
+/// rank's block in its own pages when `noncontiguous`), locked for its life (so that MPI_Win_sync
+/// orders loads and stores around a barrier); throws on an MPI error.
+inline MPI_Win locked_shared_window(MPI_Comm comm, std::size_t mine, bool noncontiguous) {
+    MPI_Info info = MPI_INFO_NULL;
+    if (noncontiguous) {
+        checked(MPI_Info_create(&info), "MPI_Info_create");
+        MPI_Info_set(info, "alloc_shared_noncontig", "true");
+    }
+    void* base = nullptr;
+    MPI_Win window = MPI_WIN_NULL;
+    const int status = MPI_Win_allocate_shared(MPI_Aint(mine), 1, info, comm, &base, &window);
+    if (info != MPI_INFO_NULL) MPI_Info_free(&info);
+    checked(status, "MPI_Win_allocate_shared");
+    checked(MPI_Win_lock_all(MPI_MODE_NOCHECK, window), "MPI_Win_lock_all");
+    return window;
+}
+
+/// Rank `r`'s block of a shared window, as mapped in this process.
+inline std::byte* shared_block(MPI_Win window, int r) {
+    MPI_Aint size = 0;
+    int unit = 0;
+    void* at = nullptr;
+    checked(MPI_Win_shared_query(window, r, &size, &unit, &at), "MPI_Win_shared_query");
+    return static_cast<std::byte*>(at);
+}
+
+/// Collective: unlocks and frees `window`, if any (MPI_WIN_NULL after).
+inline void free_shared_window(MPI_Win& window) noexcept {
+    if (window == MPI_WIN_NULL) return;
+    MPI_Win_unlock_all(window);
+    MPI_Win_free(&window);
+    window = MPI_WIN_NULL;
+}
+
+/// Collective: runs `make` (a window's allocation, which may fail on some ranks only), then a
+/// status round in which a rank whose `make` threw makes every rank throw, with its message.
+template <class Make>
+void made_on_every_rank(MPI_Comm comm, Make&& make) {
+    std::string error;
+    try {
+        make();
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    std::vector<std::byte> all;
+    std::vector<std::size_t> sizes;
+    status_round(comm, error.empty() ? 0 : 1, std::as_bytes(std::span(error.data(), error.size())), all, sizes);
+}
+} // namespace detail
+
 /// Collective: whether every rank of `comm` can share memory with every other one (they run on
 /// one machine: MPI_Comm_split_type's shared-memory group is all of `comm`), on every rank alike.
 [[nodiscard]] inline bool on_one_machine(MPI_Comm comm) {
@@ -96,40 +148,18 @@ private:
     /// reading them: see the file comment); then a status round, in which a rank that could not
     /// allocate makes every rank throw.
     void grow(std::size_t bytes) {
-        std::string error;
-        try {
+        detail::made_on_every_rank(comm_, [&] {
             release();
-            MPI_Info info = MPI_INFO_NULL;
-            detail::checked(MPI_Info_create(&info), "MPI_Info_create");
             // Each segment in its own rank's pages (first touch: its writer's memory).
-            MPI_Info_set(info, "alloc_shared_noncontig", "true");
-            void* base = nullptr;
-            const int status = MPI_Win_allocate_shared(MPI_Aint(bytes), 1, info, comm_, &base, &window_);
-            MPI_Info_free(&info);
-            detail::checked(status, "MPI_Win_allocate_shared");
-            for (std::size_t r = 0; r < segments_.size(); ++r) {
-                MPI_Aint size = 0;
-                int unit = 0;
-                void* at = nullptr;
-                detail::checked(MPI_Win_shared_query(window_, int(r), &size, &unit, &at), "MPI_Win_shared_query");
-                segments_[r] = static_cast<std::byte*>(at);
-            }
-            detail::checked(MPI_Win_lock_all(MPI_MODE_NOCHECK, window_), "MPI_Win_lock_all");
+            window_ = detail::locked_shared_window(comm_, bytes, true);
+            for (std::size_t r = 0; r < segments_.size(); ++r) segments_[r] = detail::shared_block(window_, int(r));
             capacity_ = bytes;
-        } catch (const std::exception& e) {
-            error = e.what();
-        }
-        std::vector<std::byte> all;
-        std::vector<std::size_t> sizes;
-        status_round(comm_, error.empty() ? 0 : 1, std::as_bytes(std::span(error.data(), error.size())), all, sizes);
+        });
     }
 
     /// Collective: frees the window, if any.
     void release() noexcept {
-        if (window_ == MPI_WIN_NULL) return;
-        MPI_Win_unlock_all(window_);
-        MPI_Win_free(&window_);
-        window_ = MPI_WIN_NULL;
+        detail::free_shared_window(window_);
         capacity_ = 0;
         std::fill(segments_.begin(), segments_.end(), nullptr);
     }

@@ -17,6 +17,7 @@
 ///   twice the size, and reports a failed allocation in a status round;
 /// - made and freed by every rank at the same point (freeing the windows is collective).
 #include <photon/mpi/collective.hpp>
+#include <photon/mpi/shared_rounds.hpp>
 #include <photon/render/hash_grid.hpp>
 
 #include <mpi.h>
@@ -24,7 +25,6 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
-#include <exception>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -87,33 +87,17 @@ private:
     /// it, since all are here); then a status round, in which a rank that could not allocate makes
     /// every rank throw.
     void grow(region_window& r, std::size_t bytes) {
-        std::string error;
-        try {
+        detail::made_on_every_rank(comm_, [&] {
             release(r);
-            void* mine = nullptr;
-            detail::checked(MPI_Win_allocate_shared(rank_ == 0 ? MPI_Aint(bytes) : 0, 1, MPI_INFO_NULL, comm_, &mine, &r.window),
-                            "MPI_Win_allocate_shared");
-            MPI_Aint size = 0;
-            int unit = 0;
-            void* at = nullptr;
-            detail::checked(MPI_Win_shared_query(r.window, 0, &size, &unit, &at), "MPI_Win_shared_query");
-            detail::checked(MPI_Win_lock_all(MPI_MODE_NOCHECK, r.window), "MPI_Win_lock_all");
-            r.base = static_cast<std::byte*>(at);
+            r.window = detail::locked_shared_window(comm_, rank_ == 0 ? bytes : 0, false);
+            r.base = detail::shared_block(r.window, 0);
             r.capacity = bytes;
-        } catch (const std::exception& e) {
-            error = e.what();
-        }
-        std::vector<std::byte> all;
-        std::vector<std::size_t> sizes;
-        status_round(comm_, error.empty() ? 0 : 1, std::as_bytes(std::span(error.data(), error.size())), all, sizes);
+        });
     }
 
     /// Collective: frees `r`'s window, if any.
     static void release(region_window& r) noexcept {
-        if (r.window == MPI_WIN_NULL) return;
-        MPI_Win_unlock_all(r.window);
-        MPI_Win_free(&r.window);
-        r.window = MPI_WIN_NULL;
+        detail::free_shared_window(r.window);
         r.base = nullptr;
         r.capacity = 0;
     }

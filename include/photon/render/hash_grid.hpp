@@ -118,13 +118,7 @@ public:
         each_part(parts, [&](std::size_t t) {
             std::uint32_t* count = counts_.data() + t * buckets;
             std::fill(count, count + buckets, 0u);
-            entry_list* lists = cells_.data() + t * parts;
-            for (std::size_t u = 0; u < parts; ++u) lists[u].entries.clear();
-            for (std::size_t i = n * t / parts, i1 = n * (t + 1) / parts; i < i1; ++i)
-                for_buckets(centres[i], radii[i], [&](std::size_t h) {
-                    lists[parts == 1 ? 0 : (h * parts) >> bits_].entries.push_back({std::uint32_t(h), std::uint32_t(i)});
-                    ++count[h];
-                });
+            hash_items(centres, radii, n * t / parts, n * (t + 1) / parts, parts, count, cells_.data() + t * parts, nullptr);
         });
         std::size_t total = 0;
         for (std::size_t k = 0; k < parts * parts; ++k) total += cells_[k].entries.size();
@@ -205,7 +199,6 @@ public:
         std::uint64_t* const sizes = reinterpret_cast<std::uint64_t*>(r0 + sizes_at); // [part][owner]
         // Region 1: each part's entries, its owners' lists one after another, `room_` a part.
         std::byte* r1 = team.region(1, parts * room_ * sizeof(entry));
-        const auto owner_of = [&](std::size_t h) { return parts == 1 ? 0 : (h * parts) >> bits_; };
         const auto publish = [&](std::byte* region) { // this part's lists into its room
             entry* to = reinterpret_cast<entry*>(region) + t * room_;
             for (std::size_t u = 0; u < parts; ++u) {
@@ -218,16 +211,9 @@ public:
         try {
             // Pass 1 over this part's items: its balls, its counts, its entries by owner.
             if (lists_.size() != parts) lists_.resize(parts);
-            for (auto& l : lists_) l.entries.clear();
             std::uint32_t* count = counts + t * buckets;
             std::fill(count, count + buckets, 0u);
-            for (std::size_t i = bounds[t]; i < bounds[t + 1]; ++i) {
-                balls[i] = {centres[i], radii[i] * radii[i]};
-                for_buckets(centres[i], radii[i], [&](std::size_t h) {
-                    lists_[owner_of(h)].entries.push_back({std::uint32_t(h), std::uint32_t(i)});
-                    ++count[h];
-                });
-            }
+            hash_items(centres, radii, bounds[t], bounds[t + 1], parts, count, lists_.data(), balls);
             std::size_t mine = 0;
             for (std::size_t u = 0; u < parts; ++u) mine += (sizes[t * parts + u] = lists_[u].entries.size());
             if (mine <= room_) publish(r1);
@@ -284,6 +270,9 @@ public:
     [[nodiscard]] double cell_size() const noexcept { return cell_; }
 
 private:
+    struct ball;       // the grid's copy of an item's centre and squared radius (below)
+    struct entry_list; // a pass-1 list of (bucket, item) entries (below)
+
     /// The items' bounds and the cell size (twice the largest radius), and (`write_balls`) the
     /// grid's own copy of the balls; false when no item is valid.
     template <bool write_balls = true>
@@ -322,6 +311,22 @@ private:
         // A denormal cell's inverse is capped, so that a product is never 0 x infinity.
         per_cell_ = std::min(1.0 / cell_, std::numeric_limits<double>::max());
         return true;
+    }
+
+    /// Pass 1 of the counting sort over the items [i0, i1): each (bucket, item) entry listed in
+    /// lists[u], u the bucket's owner of `parts` (its block: bucket b is owner b parts / 2^bits'),
+    /// in item order, and counted in count[bucket]; the lists are emptied first. `balls`, when
+    /// given, gets the items' balls too (`build_shared`'s, which has no bounds pass of its own).
+    void hash_items(std::span<const dvec3> centres, std::span<const double> radii, std::size_t i0, std::size_t i1,
+                    std::size_t parts, std::uint32_t* count, entry_list* lists, ball* balls) const {
+        for (std::size_t u = 0; u < parts; ++u) lists[u].entries.clear();
+        for (std::size_t i = i0; i < i1; ++i) {
+            if (balls) balls[i] = {centres[i], radii[i] * radii[i]};
+            for_buckets(centres[i], radii[i], [&](std::size_t h) {
+                lists[parts == 1 ? 0 : (h * parts) >> bits_].entries.push_back({std::uint32_t(h), std::uint32_t(i)});
+                ++count[h];
+            });
+        }
     }
 
     /// Calls f(t) for t in [0, parts), on `parts` threads.
