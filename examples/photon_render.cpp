@@ -352,7 +352,7 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                 const double pixels = double((row1 - row0) * std::size_t(view.width));
                 const double photons = double(sent.traced) / done;
                 std::printf("exchange rank 0 of %u sent an iteration %.1f bytes a pixel of its %g (visible points, radii) and "
-                            "%.1f bytes a photon of its %g (splats, a section an owner; the batches handed out as it came "
+                            "%.1f bytes a photon of its %g (splats, by owner in each batch; the batches handed out as it came "
                             "free); and %.1f bytes a pixel an image written (its pixels' state)\n",
                             processes.ranks(), double(sent.camera) / done / pixels, pixels,
                             photons > 0.0 ? double(sent.photons) / done / photons : 0.0, photons,

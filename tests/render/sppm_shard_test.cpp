@@ -65,6 +65,37 @@ render_options shared(unsigned threads) {
 
 constexpr int iterations = 3;
 
+/// Where a photon part (sppm_wire.hpp's layout, read here on its own) holds each batch: the
+/// byte of its index, its splat count on each of `owners` processes' pixels, and the byte of
+/// each owner's first splat.
+struct part_batch {
+    std::size_t at = 0; ///< the batch index's byte
+    std::uint32_t batch = 0;
+    std::vector<std::uint64_t> counts;
+    std::vector<std::size_t> splats_at;
+};
+
+std::vector<part_batch> batches_of(const bytes& part, std::size_t owners) {
+    std::vector<part_batch> out;
+    for (std::size_t at = 0; at < part.size();) {
+        part_batch b;
+        b.at = at;
+        REQUIRE(part.size() - at >= 4 + 8 * owners);
+        std::memcpy(&b.batch, part.data() + at, 4);
+        at += 4;
+        b.counts.resize(owners);
+        std::memcpy(b.counts.data(), part.data() + at, 8 * owners);
+        at += 8 * owners;
+        for (const std::uint64_t c : b.counts) {
+            b.splats_at.push_back(at);
+            at += std::size_t(c) * splat_wire_bytes;
+        }
+        REQUIRE(at <= part.size());
+        out.push_back(b);
+    }
+    return out;
+}
+
 /// R simulated ranks (rank r on threads[r % size] threads) through `iterations` sharded
 /// iterations; `reorder` permutes the photon parts before every rank takes them (identity: MPI's
 /// rank order). Returns the renderers.
@@ -138,9 +169,12 @@ TEST_CASE("sppm sharded: the merge is in batch order, whatever the parts' order"
     // The comparison can fail: rank 0's batches (0-2) relabelled as rank 2's first three (6-8) and
     // those as 0-2, so every owner adds rank 2's splats first: other sums, other bits.
     const auto relabelled = run_ranks(s, 3, {1}, [](std::vector<bytes>& parts) {
+        const auto first = batches_of(parts[0], 3), last = batches_of(parts[2], 3);
+        REQUIRE(first.size() == 3);
+        REQUIRE(last.size() == 4);
         for (std::size_t j = 0; j < 3; ++j)
-            std::swap_ranges(parts[0].begin() + std::ptrdiff_t(8 + 4 * j), parts[0].begin() + std::ptrdiff_t(12 + 4 * j),
-                             parts[2].begin() + std::ptrdiff_t(8 + 4 * j));
+            std::swap_ranges(parts[0].begin() + std::ptrdiff_t(first[j].at), parts[0].begin() + std::ptrdiff_t(first[j].at + 4),
+                             parts[2].begin() + std::ptrdiff_t(last[j].at));
     });
     CHECK_FALSE(relabelled[0].image() == one.image());
 }
@@ -161,42 +195,44 @@ TEST_CASE("sppm sharded: malformed or misordered parts are refused", "[render][s
     a.take_camera(camera);
     b.take_camera(camera);
     std::vector<bytes> photons{a.trace_photons({0, 2}), b.trace_photons({1, 2})};
-    // A part: K batches (u64), their indices (K x u32), then owner 0's section: its splats' count
-    // in each batch (K x u64), then the splats (u32 pixel, 3 doubles).
-    std::uint64_t k = 0;
-    std::memcpy(&k, photons[0].data(), sizeof k);
-    REQUIRE(k == 5); // rank 0 of 2 traces batches 0-4 of 10
-    const std::size_t counts_at = 8 + 4 * std::size_t(k), splats_at = counts_at + 8 * std::size_t(k);
-    std::uint64_t first_count = 0; // rank 0's splats of batch 0
-    std::memcpy(&first_count, photons[0].data() + counts_at, sizeof first_count);
-    REQUIRE(first_count > 0);
+    // A part: batch by batch, its index (u32), its splat count on each owner's pixels (2 x u64),
+    // then owner 0's splats, then owner 1's (u32 pixel, 3 doubles each).
+    const std::vector<part_batch> in0 = batches_of(photons[0], 2);
+    REQUIRE(in0.size() == 5); // rank 0 of 2 traces batches 0-4 of 10
+    for (std::size_t j = 0; j < 5; ++j) CHECK(in0[j].batch == j);
+    REQUIRE(in0[0].counts[0] > 0); // rank 0's splats of batch 0
+    const std::size_t splats_at = in0[0].splats_at[0];
     std::vector<bytes> longer = photons;
     longer[0].push_back(std::byte{0});
-    CHECK_THROWS_WITH(a.take_photons(longer), Catch::Contains("left over"));
-    CHECK_THROWS_WITH(b.take_photons(longer), Catch::Contains("left over")); // rank 1 skips section 0, still checks the end
+    CHECK_THROWS_WITH(a.take_photons(longer), Catch::Contains("ends early"));
+    CHECK_THROWS_WITH(b.take_photons(longer), Catch::Contains("ends early")); // rank 1 skips rank 0's splats, still checks the end
+    std::vector<bytes> shorter = photons;
+    shorter[0].pop_back();
+    CHECK_THROWS_WITH(b.take_photons(shorter), Catch::Contains("ends early"));
+    std::vector<bytes> bad_count = photons;
+    const std::uint64_t huge = std::uint64_t(1) << 40;
+    std::memcpy(bad_count[0].data() + in0[0].at + 4, &huge, sizeof huge);
+    CHECK_THROWS_WITH(b.take_photons(bad_count), Catch::Contains("claims 1099511627776 splats"));
     std::vector<bytes> bad_pixel = photons;
     std::fill(bad_pixel[0].begin() + std::ptrdiff_t(splats_at), bad_pixel[0].begin() + std::ptrdiff_t(splats_at + 4),
               std::byte{0xff}); // first splat's pixel
     CHECK_THROWS_WITH(a.take_photons(bad_pixel), Catch::Contains("out of"));
-    // A splat of rank 1's pixel in rank 0's section: refused by its reader (the sections are by owner).
+    // A splat of rank 1's pixel among rank 0's: refused by its reader (the splats are by owner).
     std::vector<bytes> misplaced = photons;
     const std::uint32_t last_pixel = 64 * 48 - 1;
     std::memcpy(misplaced[0].data() + splats_at, &last_pixel, sizeof last_pixel);
     CHECK_THROWS_WITH(a.take_photons(misplaced), Catch::Contains("out of [0, 1536)"));
-    // Batch lists: out of order, past the iteration's batches, in two parts, in none.
-    const auto with_batch = [&](std::size_t j, std::uint32_t b) {
+    // Batch indices: twice in a part, past the iteration's batches, in two parts, in none.
+    const auto with_batch = [&](std::size_t j, std::uint32_t batch) {
         std::vector<bytes> p = photons;
-        std::memcpy(p[0].data() + 8 + 4 * j, &b, sizeof b);
+        std::memcpy(p[0].data() + in0[j].at, &batch, sizeof batch);
         return p;
     };
-    CHECK_THROWS_WITH(a.take_photons(with_batch(1, 0)), Catch::Contains("batch 0 out of order"));
-    CHECK_THROWS_WITH(a.take_photons(with_batch(4, 10)), Catch::Contains("batch 10 out of order or range"));
-    CHECK_THROWS_WITH(a.take_photons(with_batch(4, 5)), Catch::Contains("both hold batch 5")); // rank 1's first
-    CHECK_THROWS_WITH(b.take_photons(std::vector<bytes>{photons[0], photons[0]}), Catch::Contains("both hold batch 0"));
-    std::vector<bytes> one_part{photons[0], photons[0]};
-    std::uint64_t none = 0; // rank 1's part saying it traced nothing: no batch list, a count-less section a rank
-    one_part[1].assign(sizeof none, std::byte{0});
-    std::memcpy(one_part[1].data(), &none, sizeof none);
+    CHECK_THROWS_WITH(a.take_photons(with_batch(1, 0)), Catch::Contains("photon part 0 holds batch 0 twice"));
+    CHECK_THROWS_WITH(a.take_photons(with_batch(4, 10)), Catch::Contains("batch 10 out of range"));
+    CHECK_THROWS_WITH(a.take_photons(with_batch(4, 5)), Catch::Contains("photon parts 0 and 1 both hold batch 5")); // rank 1's first
+    CHECK_THROWS_WITH(b.take_photons(std::vector<bytes>{photons[0], photons[0]}), Catch::Contains("photon parts 0 and 1 both hold batch 0"));
+    std::vector<bytes> one_part{photons[0], bytes{}}; // rank 1's part saying it traced nothing: no bytes
     CHECK_THROWS_WITH(a.take_photons(one_part), Catch::Contains("do not hold batch 5"));
     a.take_photons(photons); // and the parts as they were are taken
 }

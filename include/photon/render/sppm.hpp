@@ -41,9 +41,9 @@
 /// owns), hands every process's bytes, in rank order, to `take_camera` (the other rows' visible
 /// points and radii, for its photons' grid), then `trace_photons(share)` (its contiguous batches)
 /// or `trace_photons(share, claim)` (the batches `claim` hands it as it comes free, so that a
-/// process slowed down by its machine takes fewer), their splats in a section an owner, and every
-/// process's bytes to `take_photons`: it merges its own section of each part into its own pixels,
-/// in batch order (the parts list their batches), and updates them. So each owner merges its
+/// process slowed down by its machine takes fewer), each batch's splats written by owner as it is
+/// traced, and every process's bytes to `take_photons`: it merges its own splats of each part
+/// into its own pixels, in batch order (the parts name their batches), and updates them. So each owner merges its
 /// pixels' splats in the order one process does, whoever traced which batch, and holds their
 /// one-process state; `own_state` / `take_state` (one round, before an image) give every process
 /// every pixel's. Processes that share memory may pass a `grid_team` to `take_camera`
@@ -124,7 +124,7 @@ struct sppm_profile {
     };
     stage camera;  ///< visible points and direct light
     stage grid;    ///< the hash grid over the visible points
-    stage photons; ///< tracing the photons into splat logs
+    stage photons; ///< tracing the photons into splat logs (sharded: and the logs into the photon part)
     stage merge;   ///< adding the logs into Phi and M in batch order
     stage update;  ///< the per-pixel N, r, tau update
 };
@@ -244,10 +244,9 @@ public:
         take_state(sppm_parts(views));
     }
 
-    /// Sharded step 3: this share's contiguous photon batches traced into splat logs, as bytes:
-    /// the batches, then one section per owning process, in rank order (sppm_wire.hpp; after
-    /// `take_camera` of this iteration); the bytes are the renderer's, valid until its next
-    /// `trace_photons`.
+    /// Sharded step 3: this share's contiguous photon batches traced, as bytes: batch by batch, its
+    /// splats on each owning process's pixels in rank order (sppm_wire.hpp; after `take_camera` of
+    /// this iteration); the bytes are the renderer's, valid until its next `trace_photons`.
     [[nodiscard]] const std::vector<std::byte>& trace_photons(sppm_share share) {
         const auto [b0, b1] = share_range(batch_count(), share);
         std::size_t next = b0;
@@ -269,9 +268,10 @@ public:
         const std::uint64_t key = std::uint64_t(done_) + 1;
         const std::size_t batches = batch_count();
         if (batches > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("sppm: 2^32 photon batches or more an iteration");
-        // The k-th batch this process is handed goes into log k: the logs (kept between
-        // iterations, cleared as traced, as photon_pass's are) hold this process's splats only.
-        std::vector<std::uint32_t> mine, slot_of; // the batches in claim order; batch b's log (when mine)
+        // A wave's batches are traced into the logs (kept between iterations, cleared as traced, as
+        // photon_pass's are), then written into the part, so the logs hold one wave's splats.
+        std::vector<std::uint32_t> wave_batches;
+        std::size_t traced_batches = 0; // before this wave (for the progress report)
         std::vector<char> claimed(batches, 0);
         const std::vector<std::size_t> bounds = owner_bounds();
         if (shard_bounds_ != bounds) { // the logs are split by owner: made again for other owners
@@ -281,10 +281,12 @@ public:
         // A wave: 2 batches a thread (1 on one thread, which needs no wave to keep it busy): the
         // last wave's batches are what another process may wait for at the round's end.
         const std::size_t wave = threads() == 1 ? 1 : 2 * std::size_t(threads());
+        wire_writer part(std::move(photon_bytes_));
+        traced_ = 0;
         timed(profile_.photons, [&] {
             for (bool more = true; more;) {
-                const std::size_t start = mine.size();
-                while (mine.size() - start < wave) {
+                wave_batches.clear();
+                while (wave_batches.size() < wave) {
                     const std::size_t b = claim(batches);
                     if (b >= batches) {
                         more = false;
@@ -292,29 +294,25 @@ public:
                     }
                     if (claimed[b]) throw std::logic_error("sppm: batch " + std::to_string(b) + " claimed twice");
                     claimed[b] = 1;
-                    mine.push_back(std::uint32_t(b));
+                    wave_batches.push_back(std::uint32_t(b));
                 }
-                while (shard_logs_.size() < mine.size()) shard_logs_.emplace_back(bounds); // made only when the logs grow
-                trace_batches(key, start, mine.size() - start, [&](std::size_t j) { return std::size_t(mine[start + j]); },
-                              [&](std::size_t j) -> sppm_owner_log& { return shard_logs_[start + j]; });
+                while (shard_logs_.size() < wave_batches.size()) shard_logs_.emplace_back(bounds); // made only when the logs grow
+                trace_batches(key, traced_batches, wave_batches.size(), [&](std::size_t j) { return std::size_t(wave_batches[j]); },
+                              [&](std::size_t j) -> sppm_owner_log& { return shard_logs_[j]; });
+                for (std::size_t j = 0; j < wave_batches.size(); ++j) {
+                    const std::size_t b = wave_batches[j];
+                    encode_batch(std::uint32_t(b), shard_logs_[j], bounds.size() - 1, part);
+                    traced_ += std::min(options_.photons_per_iteration, (b + 1) * options_.batch_size) - b * options_.batch_size;
+                }
+                traced_batches += wave_batches.size();
             }
         });
-        slot_of.assign(batches, 0);
-        traced_ = 0;
-        for (std::size_t k = 0; k < mine.size(); ++k) {
-            slot_of[mine[k]] = std::uint32_t(k);
-            traced_ += std::min(options_.photons_per_iteration, (std::size_t(mine[k]) + 1) * options_.batch_size) -
-                       std::size_t(mine[k]) * options_.batch_size;
-        }
-        std::sort(mine.begin(), mine.end()); // the part lists them in batch order (a counter's are already)
-        encode_splats(std::span<const std::uint32_t>(mine),
-                      [&](std::uint32_t b) -> const sppm_owner_log& { return shard_logs_[slot_of[b]]; }, bounds,
-                      photon_bytes_);
+        photon_bytes_ = part.take();
         return photon_bytes_;
     }
 
-    /// Sharded step 4: every share's photon bytes, in rank order: this process's section of each,
-    /// merged in that (batch) order into its own pixels' Phi and M, then the per-pixel update (the
+    /// Sharded step 4: every share's photon bytes, in rank order: this process's splats of each,
+    /// merged in batch order into its own pixels' Phi and M, then the per-pixel update (the
     /// other pixels' M stays 0: they are their owners'); the iteration is done.
     void take_photons(sppm_parts parts) {
         if (!camera_taken_) throw std::logic_error("sppm: take_photons before take_camera");
@@ -329,15 +327,17 @@ public:
             });
             // Every batch in exactly one part; merged in batch order, as one process merges them.
             std::vector<std::span<const std::byte>> logs(batches);
-            std::vector<char> seen(batches, 0);
+            std::vector<std::size_t> holder(batches, 0); // 1 + the part that holds the batch; 0: none yet
             for (std::size_t r = 0; r < decoded.size(); ++r)
                 for (const sppm_batch_splats& b : decoded[r].batches) {
-                    if (seen[b.batch]) throw std::runtime_error("sppm: photon parts " + std::to_string(r) + " and another both hold batch " + std::to_string(b.batch));
-                    seen[b.batch] = 1;
+                    if (const std::size_t h = holder[b.batch]; h != 0)
+                        throw std::runtime_error(h == r + 1 ? "sppm: photon part " + std::to_string(r) + " holds batch " + std::to_string(b.batch) + " twice"
+                                                            : "sppm: photon parts " + std::to_string(h - 1) + " and " + std::to_string(r) + " both hold batch " + std::to_string(b.batch));
+                    holder[b.batch] = r + 1;
                     logs[b.batch] = b.splats;
                 }
-            if (const auto missing = std::find(seen.begin(), seen.end(), char(0)); missing != seen.end())
-                throw std::runtime_error("sppm: the photon parts do not hold batch " + std::to_string(missing - seen.begin()));
+            if (const auto missing = std::find(holder.begin(), holder.end(), std::size_t(0)); missing != holder.end())
+                throw std::runtime_error("sppm: the photon parts do not hold batch " + std::to_string(missing - holder.begin()));
             merge(logs);
         });
         timed(profile_.update, [&] { update(); });
@@ -727,12 +727,12 @@ private:
     std::vector<splat_point> splat_points_; // what the photons' splats read of the visible points
     hash_grid grid_;
     std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
-    std::vector<sppm_owner_log> shard_logs_;  // trace_photons' logs, one a batch traced, kept the same way
+    std::vector<sppm_owner_log> shard_logs_;  // trace_photons' logs, one a batch of a wave, kept the same way
     std::vector<std::size_t> shard_bounds_; // the owners' pixels the logs are split by
     // The sharded steps' bytes, kept between iterations as the logs are (fresh megabyte buffers
-    // cost their page faults every iteration): this process's camera and photon parts, and the
-    // batch lists of its sections of every photon part (views into that round's parts, read only
-    // within take_photons).
+    // cost their page faults every iteration): this process's camera and photon parts, and its
+    // splats of every photon part, batch by batch (views into that round's parts, read only within
+    // take_photons).
     std::vector<std::byte> camera_bytes_, photon_bytes_;
     std::vector<sppm_decoded_part> decoded_;
     sppm_profile profile_;

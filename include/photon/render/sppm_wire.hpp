@@ -12,12 +12,14 @@
 ///   (`no_point`: no visible point, nothing follows) and position, normal, wo and the pixel's
 ///   current radius (10 doubles, what the other processes' photons need): 84 bytes a pixel that has
 ///   a visible point, 4 one that has none;
-/// - a photon part: the batches it traced, K of them (u64), and their indices (K x u32, strictly
-///   increasing: a process may trace any batches, handed out as it comes free); then per process r
-///   in rank order a section of the splats on r's pixels: its splat count in each batch (K x u64),
-///   then per splat the pixel (u32) and f Phi (3 doubles), 28 bytes a splat, in batch order and in
-///   photon order within a batch; a process reads only its own section of each part, and merges
-///   the batches of all parts in batch order (every batch in exactly one part);
+/// - a photon part: the batches it traced, one after another in the order it traced them (a
+///   process may trace any batches, handed out as it comes free), each as its index (u32), its
+///   splat count on each process's pixels (R x u64, in rank order), then those splats, process 0's,
+///   then process 1's, ...: per splat the pixel (u32) and f Phi (3 doubles), 28 bytes a splat, in
+///   photon order; so a batch is written as soon as it is traced (its log then reused: the part is
+///   the only copy of a process's splats that grows with its photons). A process reads only its own
+///   splats of each batch, and merges the batches of all parts in batch order (every batch in
+///   exactly one part);
 /// - a state part (once, before the image is written): the first pixel and count (u64 each), then
 ///   per own pixel Ld, tau, r, N (8 doubles, 64 bytes);
 /// - a decoder checks sizes and indices and throws `std::runtime_error` on a malformed part.
@@ -94,6 +96,12 @@ public:
     void reserve(std::size_t n) {
         if (bytes_.size() - at_ < n) bytes_.resize(at_ + n);
     }
+    /// Appends `n` bytes for the caller to write, through the pointer returned (valid until the
+    /// next call).
+    [[nodiscard]] std::byte* extend(std::size_t n) {
+        if (bytes_.size() - at_ < n) grow(n);
+        return bytes_.data() + std::exchange(at_, at_ + n);
+    }
     /// The bytes written (moved out).
     [[nodiscard]] std::vector<std::byte> take() noexcept {
         bytes_.resize(at_); // shrinking: no byte is written
@@ -140,6 +148,8 @@ public:
         at_ += n;
         return v;
     }
+    /// The bytes not read yet.
+    [[nodiscard]] std::size_t left() const noexcept { return bytes_.size() - at_; }
     /// Throws unless every byte was read.
     void finish() const {
         if (at_ != bytes_.size()) fail(std::to_string(bytes_.size() - at_) + " bytes left over");
@@ -190,101 +200,76 @@ public:
     using sppm_split_log::sppm_split_log;
 };
 
-/// One batch's splats, as a photon part's section holds them for its owner: `splats.size() /
+/// One batch's splats on one owner's pixels, as a photon part holds them: `splats.size() /
 /// splat_wire_bytes` wire splats (see `wire_splat`), in photon order.
 struct sppm_batch_splats {
     std::uint32_t batch = 0;            ///< the batch's index in its iteration
     std::span<const std::byte> splats;  ///< into the part's bytes
 };
 
-/// What an owner reads of a photon part: its section, batch by batch (views into the part: the
+/// What an owner reads of a photon part: its splats, batch by batch (views into the part: the
 /// part's bytes must outlive it).
 struct sppm_decoded_part {
-    std::vector<sppm_batch_splats> batches; ///< in increasing batch order
+    std::vector<sppm_batch_splats> batches; ///< in the part's order
 };
 
-/// The photon part of the logs of batches `batches` (strictly increasing; `log_of(b)`: batch b's
-/// `sppm_owner_log`, split by owner as it was traced: part r holds owner r's pixels [bounds[r],
-/// bounds[r + 1])) (see the file comment), written into `out` (resized to the part: its memory is
-/// reused, and every byte of the part is written, so none is cleared first). The logs keep
-/// `sppm_splat`s, converted here: logging the 28 wire bytes instead took 7.3 ns a splat against
-/// 2.1 (a loop of pushes on this machine), in the photon stage's inner loop.
-template <class LogOf>
-void encode_splats(std::span<const std::uint32_t> batches, LogOf&& log_of, std::span<const std::size_t> bounds,
-                   std::vector<std::byte>& out) {
-    const std::size_t owners = bounds.size() - 1, k = batches.size();
-    std::size_t all = 0;
-    for (std::size_t j = 0; j < k; ++j) {
-        const sppm_owner_log& log = log_of(batches[j]);
-        if (log.parts() != owners) throw std::logic_error("sppm: a photon log not split by owner");
-        all += log.size();
-    }
-    const std::size_t head = sizeof(std::uint64_t) + k * sizeof(std::uint32_t);
-    out.resize(head + owners * k * sizeof(std::uint64_t) + all * splat_wire_bytes);
-    std::byte* at = out.data();
+/// Appends batch `batch` of the iteration, traced into `log` (split by owner as it was traced:
+/// part r holds owner r's pixels), to a photon part being written into `out` (see the file
+/// comment). The logs keep `sppm_splat`s, converted here: logging the 28 wire bytes instead took
+/// 7.3 ns a splat against 2.1 (a loop of pushes on this machine), in the photon stage's inner loop.
+inline void encode_batch(std::uint32_t batch, const sppm_owner_log& log, std::size_t owners, wire_writer& out) {
+    if (log.parts() != owners) throw std::logic_error("sppm: a photon log not split by owner");
+    std::byte* at = out.extend(sizeof batch + owners * sizeof(std::uint64_t) + log.size() * splat_wire_bytes);
     const auto put = [&at](const void* from, std::size_t n) {
-        if (n > 0) std::memcpy(at, from, n);
+        std::memcpy(at, from, n);
         at += n;
     };
-    const std::uint64_t k64 = k;
-    put(&k64, sizeof k64);
-    put(batches.data(), k * sizeof(std::uint32_t));
+    put(&batch, sizeof batch);
     for (std::size_t r = 0; r < owners; ++r) {
-        for (std::size_t j = 0; j < k; ++j) {
-            const std::uint64_t count = log_of(batches[j]).part(r).size();
-            put(&count, sizeof count);
-        }
-        for (std::size_t j = 0; j < k; ++j)
-            for (const sppm_splat& s : log_of(batches[j]).part(r)) {
-                const double v[3] = {s.value.x, s.value.y, s.value.z};
-                put(&s.pixel, sizeof s.pixel);
-                put(v, sizeof v);
-            }
+        const std::uint64_t count = log.part(r).size();
+        put(&count, sizeof count);
     }
+    for (std::size_t r = 0; r < owners; ++r)
+        for (const sppm_splat& s : log.part(r)) {
+            const double v[3] = {s.value.x, s.value.y, s.value.z};
+            put(&s.pixel, sizeof s.pixel);
+            put(v, sizeof v);
+        }
 }
 
-/// Owner `rank`'s section of a photon part (the owners' pixel `bounds` as in `encode_splats`):
-/// its splats batch by batch, each pixel checked to be the owner's and each batch index below
-/// `batch_count`; the other sections are skipped (their sizes checked, so that the part ends where
-/// its last section does), into `out` (its memory reused: an owner decodes a part every round).
+/// Owner `rank`'s splats in a photon part (the owners' pixel `bounds`: owner r's are [bounds[r],
+/// bounds[r + 1])), batch by batch: each batch index checked to be below `batch_count` (that no
+/// batch is in two parts, or twice in one, is the caller's check), each of the owner's pixels to
+/// be its own; the other owners' splats are skipped (their sizes checked, so that the part ends
+/// where its last batch does), into `out` (its memory reused: an owner decodes a part every round).
 inline void decode_splats(std::span<const std::byte> part, std::span<const std::size_t> bounds, unsigned rank,
                           std::size_t batch_count, const std::string& what, sppm_decoded_part& out) {
     wire_reader r(part, what);
-    const auto k64 = r.get<std::uint64_t>();
-    if (k64 > batch_count) r.fail("claims " + std::to_string(k64) + " batches of " + std::to_string(batch_count));
-    const std::size_t k = std::size_t(k64);
-    out.batches.resize(k);
-    for (std::size_t j = 0; j < k; ++j) {
+    if (bounds.size() < 2 || rank + 1 >= bounds.size()) throw std::logic_error("sppm: decode_splats for an owner past the bounds");
+    const std::size_t owners = bounds.size() - 1;
+    const std::size_t most = part.size() / splat_wire_bytes; // no count can claim more splats than the part holds
+    out.batches.clear();
+    while (r.left() > 0) {
         const auto b = r.get<std::uint32_t>();
-        if (b >= batch_count || (j > 0 && b <= out.batches[j - 1].batch))
-            r.fail("batch " + std::to_string(b) + " out of order or range");
-        out.batches[j] = {b, {}};
-    }
-    std::vector<std::uint64_t> counts(k);
-    for (std::size_t owner = 0; owner + 1 < bounds.size(); ++owner) {
-        std::uint64_t splats = 0;
-        for (std::uint64_t& c : counts) {
-            c = r.get<std::uint64_t>();
-            if (c > part.size() / splat_wire_bytes || (splats += c) > part.size() / splat_wire_bytes)
-                r.fail("claims " + std::to_string(c) + " splats");
+        if (b >= batch_count) r.fail("batch " + std::to_string(b) + " out of range");
+        if (out.batches.size() >= batch_count) r.fail("more batches than the iteration's " + std::to_string(batch_count));
+        std::uint64_t before = 0, mine = 0, splats = 0;
+        for (std::size_t o = 0; o < owners; ++o) {
+            const auto c = r.get<std::uint64_t>();
+            if (c > most || (splats += c) > most) r.fail("claims " + std::to_string(c) + " splats");
+            if (o < rank) before += c;
+            if (o == rank) mine = c;
         }
-        if (owner != rank) {
-            r.skip(std::size_t(splats) * splat_wire_bytes);
-            continue;
-        }
-        const std::span<const std::byte> section = r.view(std::size_t(splats) * splat_wire_bytes);
+        r.skip(std::size_t(before) * splat_wire_bytes);
+        const std::span<const std::byte> own = r.view(std::size_t(mine) * splat_wire_bytes);
+        r.skip(std::size_t(splats - before - mine) * splat_wire_bytes);
         // Every pixel the owner's: the merge adds them unchecked.
-        for (std::size_t at = 0; at < section.size(); at += splat_wire_bytes)
-            if (const std::uint32_t pixel = wire_splat::pixel_at(section.data() + at); pixel < bounds[owner] || pixel >= bounds[owner + 1])
-                r.fail("pixel " + std::to_string(pixel) + " out of [" + std::to_string(bounds[owner]) + ", " +
-                       std::to_string(bounds[owner + 1]) + ")");
-        std::size_t at = 0;
-        for (std::size_t j = 0; j < k; ++j) {
-            out.batches[j].splats = section.subspan(at, std::size_t(counts[j]) * splat_wire_bytes);
-            at += std::size_t(counts[j]) * splat_wire_bytes;
-        }
+        for (std::size_t at = 0; at < own.size(); at += splat_wire_bytes)
+            if (const std::uint32_t pixel = wire_splat::pixel_at(own.data() + at); pixel < bounds[rank] || pixel >= bounds[rank + 1])
+                r.fail("pixel " + std::to_string(pixel) + " out of [" + std::to_string(bounds[rank]) + ", " +
+                       std::to_string(bounds[rank + 1]) + ")");
+        out.batches.push_back({b, own});
     }
-    r.finish();
 }
 
 } // namespace photon
