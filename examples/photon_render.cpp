@@ -351,10 +351,11 @@ static int run_program(int argc, char** argv, photon::examples::cluster& process
                 const auto [row0, row1] = photon::share_range(std::size_t(view.height), exchange.share());
                 const double pixels = double((row1 - row0) * std::size_t(view.width));
                 const double photons = double(sent.traced) / done;
-                std::printf("exchange rank 0 of %u sent an iteration %.1f bytes a pixel of its %g (visible points, radii) and "
+                std::printf("exchange rank 0 of %u sent an iteration %.1f bytes a pixel of its %g (visible points, radii%s) and "
                             "%.1f bytes a photon of its %g (splats, by owner in each batch; the batches handed out as it came "
                             "free); and %.1f bytes a pixel an image written (its pixels' state)\n",
                             processes.ranks(), double(sent.camera) / done / pixels, pixels,
+                            processes.team() ? ": written into the memory the ranks share instead" : "",
                             photons > 0.0 ? double(sent.photons) / done / photons : 0.0, photons,
                             double(state_sent) / std::max(1, state_rounds) / pixels);
                 for (std::size_t r = 0; r < stages.size(); ++r) {

@@ -133,13 +133,19 @@ foreach(bad 0 1)
                    -DWORK=${work}/fails.sppm_draw.rank${bad} -P ${CMAKE_CURRENT_SOURCE_DIR}/rank_fails.cmake)
   set_tests_properties(mpi.fails.sppm_draw.rank${bad} PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
 endforeach()
-# SPPM with the grid built by the ranks together (on one machine): rank 1 fails decoding a camera
-# part while the others go on into the grid's build; they must meet its failure in the build's sync
+# SPPM with the rounds as messages: rank 1 fails decoding a camera part while the others go on into
+# the photons; they must meet its failure in the photon round. With the team (on one machine): rank
+# 1 fails before the team's sync of its visible points while the others wait in it.
 add_test(NAME mpi.fails.sppm_camera.rank1
          COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=3 -DPROGRAM=$<TARGET_FILE:sppm_rank_exchange>
                  -DPHASE=camera -DBAD=1 "-DMESSAGE=sppm: malformed camera part 2: ends early"
                  -DWORK=${work}/fails.sppm_camera.rank1 -P ${CMAKE_CURRENT_SOURCE_DIR}/rank_fails.cmake)
 set_tests_properties(mpi.fails.sppm_camera.rank1 PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
+add_test(NAME mpi.fails.sppm_team.rank1
+         COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DRANKS=3 -DPROGRAM=$<TARGET_FILE:sppm_rank_exchange>
+                 -DPHASE=team -DBAD=1 "-DMESSAGE=injected failure before the team's sync"
+                 -DWORK=${work}/fails.sppm_team.rank1 -P ${CMAKE_CURRENT_SOURCE_DIR}/rank_fails.cmake)
+set_tests_properties(mpi.fails.sppm_team.rank1 PROPERTIES TIMEOUT 120 ENVIRONMENT "${mpi_test_environment}")
 if(PHOTON_SANITIZE) # the suppressions hide Open MPI's leaks, not ours
   photon_mpi_fails(leak_reported 2 leak 1 "")
 endif()

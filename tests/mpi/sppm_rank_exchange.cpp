@@ -14,10 +14,15 @@
 //                                      ticket, in iteration 0 or 1, while the others go on
 //                                      drawing; every rank must then stop with its message, exit
 //                                      non-zero, and never hang; OUT is never written)
-//   sppm_rank_exchange camera BAD OUT (the same, but rank BAD finds the last rank's camera part of
-//                                      iteration 1 cut short, and throws decoding it, while the
-//                                      others go on into the grid they build together: they must
-//                                      meet its failure there)
+//   sppm_rank_exchange camera BAD OUT (the same, but the rounds are MPI messages, with no team,
+//                                      and rank BAD finds the last rank's camera part of iteration
+//                                      1 cut short, and throws decoding it, while the others go on
+//                                      into the photons and their round: they must meet its
+//                                      failure there)
+//   sppm_rank_exchange team BAD OUT   (the same with the team: rank BAD throws at its first sync of
+//                                      the team (its visible points written, before the grid)
+//                                      while the others wait in that sync: they must meet its
+//                                      failure there)
 #include <photon/mpi/process_group.hpp>
 #include <photon/mpi/sppm_exchange.hpp>
 #include <photon/render/sppm.hpp>
@@ -32,9 +37,11 @@
 #include <cstddef>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -58,6 +65,23 @@ photon::render_options shared(unsigned threads) {
     s.threads = threads;
     return s;
 }
+
+/// A rank's team, which throws at its `at`-th sync instead of syncing (`at` 0: never).
+class failing_team final : public photon::grid_team {
+public:
+    failing_team(photon::grid_team& team, int at) : team_(&team), at_(at) {}
+    [[nodiscard]] unsigned rank() const noexcept override { return team_->rank(); }
+    [[nodiscard]] unsigned ranks() const noexcept override { return team_->ranks(); }
+    [[nodiscard]] std::byte* region(std::size_t k, std::size_t bytes) override { return team_->region(k, bytes); }
+    void sync(std::string_view failure) override {
+        if (++syncs_ == at_) throw std::runtime_error("injected failure before the team's sync");
+        team_->sync(failure);
+    }
+
+private:
+    photon::grid_team* team_;
+    int at_, syncs_ = 0;
+};
 
 /// The ranks' exchange, but on rank `bad` (past the ranks: nobody), by `how`: "draw" throws at its
 /// 2nd ticket (every rank draws at least one, its closing ticket, an iteration, so that is reached
@@ -89,12 +113,14 @@ private:
 
 int main(int argc, char** argv) {
     const photon::mpi::environment mpi(argc, argv);
-    photon::mpi::process_group group(mpi);
+    const bool by_messages = argc > 1 && std::string(argv[1]) == "camera"; // so that there is a camera part to cut
+    photon::mpi::process_group group(mpi, by_messages ? photon::mpi::round_transport::messages : photon::mpi::round_transport::automatic);
     const std::string me = "sppm_rank_exchange: rank " + std::to_string(group.rank()) + " of " + std::to_string(group.ranks());
     try {
         const std::string how = argc > 1 ? argv[1] : "";
-        const bool draw = how == "draw" || how == "camera";
-        if (draw && argc != 4) throw std::runtime_error("usage: sppm_rank_exchange draw|camera BAD OUT");
+        const bool draw = how == "draw" || how == "camera" || how == "team";
+        if (draw && argc != 4) throw std::runtime_error("usage: sppm_rank_exchange draw|camera|team BAD OUT");
+        if (how == "team" && group.team() == nullptr) throw std::runtime_error("team: the ranks share no memory here");
         const unsigned threads = argc > 1 && !draw ? unsigned(std::stoul(argv[1])) : 1u;
         const unsigned bad = draw ? unsigned(std::stoul(argv[2])) : group.ranks();
         const auto scene = photon::make_scene<scene_t>(photon::read_scene_file(PHOTON_SCENES_DIR "/cornell-glass.txt"));
@@ -110,7 +136,9 @@ int main(int argc, char** argv) {
         if (s.rank != group.rank() || s.ranks != group.ranks())
             throw std::runtime_error("the exchange's share is {" + std::to_string(s.rank) + ", " + std::to_string(s.ranks) + "}");
         std::size_t photon_bytes = 0;
-        for (int i = 0; i < iterations; ++i) photon_bytes += photon::iterate_sharded(sharded, exchange, group.team()).photons;
+        std::unique_ptr<failing_team> team;
+        if (group.team()) team = std::make_unique<failing_team>(*group.team(), how == "team" && group.rank() == bad ? 1 : 0);
+        for (int i = 0; i < iterations; ++i) photon_bytes += photon::iterate_sharded(sharded, exchange, team.get()).photons;
         (void)photon::gather_state(sharded, exchange);
 
         if (sharded.iterations_done() != iterations) throw std::runtime_error("iterations done: " + std::to_string(sharded.iterations_done()));

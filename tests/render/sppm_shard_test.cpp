@@ -30,9 +30,12 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <span>
 #include <string>
+#include <string_view>
 #include <thread>
+#include <utility>
 #include <vector>
 
 using namespace photon;
@@ -510,11 +513,111 @@ TEST_CASE("sppm sharded: the ranks' grid built together gives the one-process bi
     }
 }
 
-TEST_CASE("sppm sharded: a grid team must match the shares", "[render][sppm][shard]") {
+TEST_CASE("sppm sharded: a grid team must match the shares, and its steps go together", "[render][sppm][shard]") {
     const scene_t s = cornell();
     sppm_renderer<scene_t> r(s, *s.view(), options(), shared(1));
-    test::team_hall hall(2);
+    test::team_hall hall(2), alone_hall(1);
     test::thread_team wrong(hall, 1, 2); // rank 1 of 2, for the share rank 0 of 1
+    CHECK_THROWS_WITH(r.trace_camera({0, 1}, wrong), Catch::Contains("grid team"));
+    test::thread_team alone(alone_hall, 0, 1);
     const bytes camera = r.trace_camera({0, 1});
-    CHECK_THROWS_WITH(r.take_camera(std::vector<bytes>{camera}, wrong), Catch::Contains("grid team"));
+    CHECK_THROWS_WITH(r.take_camera(alone), Catch::Contains("without trace_camera(share, team)")); // its points are in bytes
+    CHECK_THROWS_WITH(r.trace_camera({0, 1}, alone), Catch::Contains("twice")); // its Ld would be added twice
+    sppm_renderer<scene_t> t(s, *s.view(), options(), shared(1));
+    t.trace_camera({0, 1}, alone);
+    // The points are in the team's memory: a camera part would be decoded over them.
+    CHECK_THROWS_WITH(t.take_camera(std::vector<bytes>{camera}), Catch::Contains("after trace_camera(share, team)"));
+    t.take_camera(alone);
+    t.take_photons(std::vector<bytes>{t.trace_photons({0, 1})});
+    sppm_renderer<scene_t> one(s, *s.view(), options(), shared(1));
+    one.iterate();
+    CHECK(t.image() == one.image());
+}
+
+namespace {
+
+/// Rank 1's team in the test below: before its first sync it names material 999 in its first
+/// visible point of the team's memory (as a process with another scene would); and it notes
+/// whether the team threw (so that its thread does not pass the failure on again).
+class misnaming_team final : public grid_team {
+public:
+    misnaming_team(grid_team& team, bool misnames) : team_(&team), misnames_(misnames) {}
+    [[nodiscard]] unsigned rank() const noexcept override { return team_->rank(); }
+    [[nodiscard]] unsigned ranks() const noexcept override { return team_->ranks(); }
+    [[nodiscard]] std::byte* region(std::size_t k, std::size_t bytes) override {
+        std::byte* at = nullptr;
+        try {
+            at = team_->region(k, bytes);
+        } catch (...) {
+            threw = true;
+            throw;
+        }
+        if (k == 4) {
+            radii_ = reinterpret_cast<const double*>(at);
+            pixels_ = bytes / sizeof(double);
+        }
+        if (k == 5) points_ = reinterpret_cast<splat_point*>(at);
+        return at;
+    }
+    void sync(std::string_view failure) override {
+        if (misnames_ && std::exchange(misnames_, false))
+            for (std::size_t p = pixels_; p-- > pixels_ / 2;) // rank 1 of 2 owns the lower half
+                if (radii_[p] > 0.0) {
+                    points_[p].material_index = 999;
+                    break;
+                }
+        try {
+            team_->sync(failure);
+        } catch (...) {
+            threw = true;
+            throw;
+        }
+    }
+    bool threw = false;
+
+private:
+    grid_team* team_;
+    bool misnames_;
+    const double* radii_ = nullptr;
+    splat_point* points_ = nullptr;
+    std::size_t pixels_ = 0;
+};
+
+} // namespace
+
+TEST_CASE("sppm sharded: a visible point in the team's memory naming a material this scene lacks is refused on every rank",
+          "[render][sppm][shard]") {
+    // Rank 1 names material 999 (cornell-glass has far fewer) in one of its visible points: rank
+    // 0 refuses it before the grid is built, and its failure reaches rank 1 in the build's sync
+    // (as photon-render-mpi's ranks would report it: the rank that threw passes its message).
+    const scene_t s = cornell();
+    REQUIRE(s.materials().size() < 999);
+    thread_exchange::hall h(2);
+    test::team_hall grid_hall(2);
+    std::string caught[2];
+    {
+        std::vector<std::jthread> pool;
+        for (unsigned k = 0; k < 2; ++k)
+            pool.emplace_back([&, k] {
+                thread_exchange e(h, k);
+                test::thread_team inner(grid_hall, k, 2);
+                misnaming_team team(inner, k == 1);
+                sppm_renderer<scene_t> r(s, *s.view(), options(), shared(1));
+                try {
+                    (void)iterate_sharded(r, e, &team);
+                } catch (const std::exception& x) {
+                    caught[k] = x.what();
+                    if (!team.threw) {
+                        try {
+                            team.sync(x.what()); // the others wait in the grid's sync: they hear it there
+                        } catch (const std::exception&) {
+                        }
+                    }
+                }
+            });
+    }
+    for (unsigned k = 0; k < 2; ++k) {
+        INFO("rank " << k);
+        CHECK_THAT(caught[k], Catch::Contains("names material 999 of") && Catch::Contains("another scene"));
+    }
 }

@@ -47,9 +47,9 @@ public:
     /// Region k of at least `bytes`: grown (a new buffer) by the first thread that finds it short.
     std::byte* region(std::size_t k, std::size_t bytes) {
         const std::lock_guard lock(mutex_);
-        auto& r = regions_[k]; // k < 3: thread_team checks
-        if (r.size() * sizeof(std::max_align_t) < bytes) {
-            std::vector<std::max_align_t> fresh((bytes + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t));
+        auto& r = regions_[k]; // k < grid_team::regions: thread_team checks
+        if (r.size() * sizeof(line) < bytes) {
+            std::vector<line> fresh((bytes + sizeof(line) - 1) / sizeof(line));
             r.swap(fresh);
             ++grown_;
         }
@@ -70,7 +70,10 @@ private:
     std::uint64_t generation_ = 0;
     std::string first_, result_;
     unsigned failed_rank_ = ~0u;
-    std::vector<std::max_align_t> regions_[3];
+    struct alignas(64) line { // a region's unit: regions are aligned to 64 bytes
+        std::byte bytes[64];
+    };
+    std::vector<line> regions_[grid_team::regions];
     unsigned grown_ = 0;
 };
 
@@ -81,8 +84,10 @@ public:
     [[nodiscard]] unsigned rank() const noexcept override { return rank_; }
     [[nodiscard]] unsigned ranks() const noexcept override { return ranks_; }
     [[nodiscard]] std::byte* region(std::size_t k, std::size_t bytes) override {
-        if (k >= 3) throw std::invalid_argument("thread_team: region " + std::to_string(k));
-        (void)meet({}); // every thread arrives before one may grow it (no one still reads the old one)
+        if (k >= grid_team::regions) throw std::invalid_argument("thread_team: region " + std::to_string(k));
+        // Every thread arrives before one may grow it (no one still reads the old one); a failure
+        // passed in by a thread meeting this one here stops it, as shared_team's growth does.
+        if (const std::string first = meet({}); !first.empty()) throw std::runtime_error(first);
         std::byte* at = hall_->region(k, bytes);
         (void)meet({}); // and grown before any writes it
         return at;

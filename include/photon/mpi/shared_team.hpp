@@ -4,7 +4,8 @@
 /// so that SPPM's ranks build each iteration's hash grid once, together, in memory they share
 /// (`hash_grid::build_shared`) instead of each its own. Conventions of photon/mpi/:
 /// - a region is one MPI-3 shared-memory window (MPI_Win_allocate_shared, all of it in rank 0's
-///   allocation, so every rank sees one contiguous block at its own address), locked once for its
+///   allocation, so every rank sees one contiguous block at its own address; the region starts at
+///   its first cache line), locked once for its
 ///   life (MPI_Win_lock_all), so that MPI_Win_sync orders the ranks' loads and stores around a sync;
 /// - `sync` is a status round (collective.hpp): its MPI_Allgather is the barrier (no rank leaves
 ///   it before every rank has entered it), with MPI_Win_sync before and after; a rank's failure
@@ -25,6 +26,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -89,8 +91,11 @@ private:
     void grow(region_window& r, std::size_t bytes) {
         detail::made_on_every_rank(comm_, [&] {
             release(r);
-            r.window = detail::locked_shared_window(comm_, rank_ == 0 ? bytes : 0, false);
-            r.base = detail::shared_block(r.window, 0);
+            // 64 bytes more, to start the region on a cache line: each rank maps the window at its
+            // own address but at the same offset from a page, so every rank skips the same bytes.
+            r.window = detail::locked_shared_window(comm_, rank_ == 0 ? bytes + 64 : 0, false);
+            std::byte* const block = detail::shared_block(r.window, 0);
+            r.base = block + (64 - reinterpret_cast<std::uintptr_t>(block) % 64) % 64;
             r.capacity = bytes;
         });
     }
@@ -104,7 +109,7 @@ private:
 
     MPI_Comm comm_;
     unsigned rank_ = 0, ranks_ = 1;
-    std::array<region_window, 3> regions_{};
+    std::array<region_window, grid_team::regions> regions_{};
     std::vector<std::size_t> sizes_;
 };
 

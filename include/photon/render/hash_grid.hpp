@@ -52,13 +52,18 @@ namespace photon {
 /// order with the same arguments.
 class grid_team {
 public:
+    /// The regions a team holds: 0-2 the grid's (`hash_grid::build_shared`), 3-5 its items'
+    /// (`sppm_renderer::trace_camera(share, team)`: the visible points, written by their owners).
+    static constexpr std::size_t regions = 6;
+
     virtual ~grid_team() = default;
     /// This process, 0 .. ranks() - 1.
     [[nodiscard]] virtual unsigned rank() const noexcept = 0;
     /// The processes.
     [[nodiscard]] virtual unsigned ranks() const noexcept = 0;
-    /// Shared region k (0, 1 or 2) of at least `bytes` bytes, at an address this process can use
-    /// (its own mapping), aligned for any scalar. While it is large enough its bytes are kept and
+    /// Shared region k (0 .. regions - 1) of at least `bytes` bytes, at an address this process can
+    /// use (its own mapping), aligned to 64 bytes (a cache line; every process's mapping at the same
+    /// offset from it). While it is large enough its bytes are kept and
     /// nothing is exchanged; growing it (every process alike, since all ask the same) is
     /// collective, and the grown region is new memory: its old bytes are lost, its old address
     /// invalid. Throws on every process when one failed, or could not allocate.
@@ -67,8 +72,8 @@ public:
     /// regions before it. When some process passes a `failure` (not empty: what went wrong),
     /// every process throws, with the first failed process's message.
     virtual void sync(std::string_view failure) = 0;
-    // A team's regions hold one grid: the last one built through it (a second grid built through
-    // the same team overwrites the first's arrays).
+    // A team's regions hold one grid and its items: the last ones made through it (a second
+    // renderer sharing the same team overwrites the first's arrays).
 };
 
 /// A hashed uniform grid of items with radii (see the file comment).

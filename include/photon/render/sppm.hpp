@@ -163,6 +163,7 @@ public:
     /// Runs one more iteration.
     void iterate() {
         const std::uint64_t key = std::uint64_t(done_) + 1; // iteration 0 of the keys is the one-shot passes'
+        team_inputs_ = false;
         timed(profile_.camera, [&] {
             camera_rows(0, std::size_t(view_.height), key);
         });
@@ -179,14 +180,9 @@ public:
     [[nodiscard]] const std::vector<std::byte>& trace_camera(sppm_share share)
         requires scene_with_materials<Scene>
     {
-        const auto [row0, row1] = share_range(std::size_t(view_.height), share);
-        const std::size_t w = std::size_t(view_.width), first = row0 * w, count = (row1 - row0) * w;
-        timed(profile_.camera, [&] {
-            camera_rows(row0, row1, std::uint64_t(done_) + 1);
-        });
-        share_ = share;
-        camera_traced_ = true;
-        camera_taken_ = false;
+        if (camera_traced_) throw std::logic_error(twice);
+        team_inputs_ = false;
+        const auto [first, count] = camera_share(share);
         const material* base = scene_->materials().data();
         wire_writer out(std::move(camera_bytes_)); // last iteration's memory
         out.reserve(16 + count * camera_wire_bytes);
@@ -203,23 +199,64 @@ public:
         return camera_bytes_;
     }
 
+    /// Sharded step 1 for processes that share memory (`team`, team.rank() being this process's
+    /// rank): the camera pass over this share's rows, as `trace_camera(share)`, but what the other
+    /// processes' photons need of its visible points (position, radius, normal, w_o, material
+    /// index) is written into the team's regions 3-5 instead of into bytes: no camera round.
+    /// Collective (the regions are made at the first iteration); then `take_camera(team)`.
+    void trace_camera(sppm_share share, grid_team& team)
+        requires scene_with_materials<Scene>
+    {
+        if (camera_traced_) throw std::logic_error(twice);
+        if (team.rank() != share.rank || team.ranks() != share.ranks)
+            throw std::logic_error("sppm: a grid team whose ranks are not the shares'");
+        const std::size_t n = radius_.size();
+        team_centres_ = team_array<dvec3>(team, 3, n);
+        team_radii_ = team_array<double>(team, 4, n);
+        team_points_ = team_array<splat_point>(team, 5, n);
+        team_inputs_ = true;
+        (void)camera_share(share);
+    }
+
     /// Sharded step 2: every share's camera bytes, in rank order (they must cover the rows in
     /// order; this process's own part is checked, not read: `trace_camera` kept it): sets the other
     /// pixels' visible points (without beta: only their owner uses it) and radii, builds the hash grid.
     void take_camera(sppm_parts parts)
         requires scene_with_materials<Scene>
     {
-        take_camera_into(parts, nullptr);
+        take_camera_into(parts);
     }
 
-    /// Sharded step 2 (as above) for processes that share memory: the hash grid is built by all of
-    /// `team` together (`hash_grid::build_shared`, each process over its own pixels' visible
-    /// points, team.rank() being this process's rank), once, in the team's memory; collective, and
-    /// the grid reads that memory until the next iteration's `take_camera`.
-    void take_camera(sppm_parts parts, grid_team& team)
+    /// Sharded step 2 after `trace_camera(share, team)`, collective: once every process of `team`
+    /// has written its pixels' visible points, they build the iteration's hash grid together
+    /// (`hash_grid::build_shared`, each over its own pixels), once, in the team's memory, which
+    /// the grid and the photons' splats read until the next iteration's `trace_camera`.
+    void take_camera(grid_team& team)
         requires scene_with_materials<Scene>
     {
-        take_camera_into(parts, &team);
+        if (!camera_traced_ || !team_inputs_) throw std::logic_error("sppm: take_camera(team) without trace_camera(share, team)");
+        if (team.rank() != share_.rank || team.ranks() != share_.ranks)
+            throw std::logic_error("sppm: a grid team whose ranks are not the shares'");
+        const std::size_t n = radius_.size();
+        timed(profile_.grid, [&] {
+            team.sync({}); // every owner's visible points written
+            // The others' points name their materials in this process's scene: a process with
+            // another scene (fewer materials) is refused, not read past its materials' end.
+            const auto [lo, hi] = own_pixels();
+            const std::size_t materials = scene_->materials().size();
+            const auto check = [&](std::size_t from, std::size_t to) {
+                for (std::size_t p = from; p < to; ++p)
+                    if (team_radii_[p] > 0.0 && team_points_[p].material_index >= materials)
+                        throw std::runtime_error("sppm: pixel " + std::to_string(p) + "'s visible point names material " +
+                                                 std::to_string(team_points_[p].material_index) + " of " +
+                                                 std::to_string(materials) + " (another scene on another process?)");
+            };
+            check(0, lo);
+            check(hi, n);
+            grid_.build_shared(std::span<const dvec3>(team_centres_, n), std::span<const double>(team_radii_, n), owner_bounds(),
+                               team);
+        });
+        camera_taken_ = true;
     }
 
     /// The sharded steps on parts held as vectors (each a copy the caller keeps).
@@ -228,12 +265,6 @@ public:
     {
         const auto views = part_views(parts);
         take_camera(sppm_parts(views));
-    }
-    void take_camera(std::span<const std::vector<std::byte>> parts, grid_team& team)
-        requires scene_with_materials<Scene>
-    {
-        const auto views = part_views(parts);
-        take_camera(sppm_parts(views), team);
     }
     void take_photons(std::span<const std::vector<std::byte>> parts) {
         const auto views = part_views(parts);
@@ -410,13 +441,36 @@ public:
     [[nodiscard]] const sppm_profile& profile() const noexcept { return profile_; }
 
 private:
-    /// take_camera's work; the grid built by `team` together when given, else by this process alone.
-    void take_camera_into(sppm_parts parts, grid_team* team)
+    static constexpr const char* twice = "sppm: trace_camera twice in an iteration (its rows' Ld would be added twice)";
+
+    /// The sharded camera pass over `share`'s rows (their grid inputs where `team_inputs_` says);
+    /// returns their first pixel and pixel count.
+    std::pair<std::size_t, std::size_t> camera_share(sppm_share share) {
+        const auto [row0, row1] = share_range(std::size_t(view_.height), share);
+        const std::size_t w = std::size_t(view_.width);
+        timed(profile_.camera, [&] {
+            camera_rows(row0, row1, std::uint64_t(done_) + 1);
+        });
+        share_ = share;
+        camera_traced_ = true;
+        camera_taken_ = false;
+        return {row0 * w, (row1 - row0) * w};
+    }
+
+    /// `n` T's in region k of `team`, on a cache line (the team's regions are aligned to 64 bytes).
+    template <class T>
+    static T* team_array(grid_team& team, std::size_t k, std::size_t n) {
+        std::byte* const at = team.region(k, std::max<std::size_t>(n, 1) * sizeof(T));
+        if (reinterpret_cast<std::uintptr_t>(at) % 64 != 0) throw std::logic_error("sppm: a grid team's region not aligned to 64 bytes");
+        return reinterpret_cast<T*>(at);
+    }
+
+    /// take_camera(parts)'s work.
+    void take_camera_into(sppm_parts parts)
         requires scene_with_materials<Scene>
     {
         if (!camera_traced_) throw std::logic_error("sppm: take_camera before trace_camera");
-        if (team && (team->rank() != share_.rank || team->ranks() != share_.ranks))
-            throw std::logic_error("sppm: a grid team whose ranks are not the shares'");
+        if (team_inputs_) throw std::logic_error("sppm: take_camera(parts) after trace_camera(share, team): take_camera(team)");
         timed(profile_.camera, [&] {
             // The headers first (the parts must tile the film in order), then the parts on the threads:
             // each writes only its own pixels.
@@ -456,12 +510,7 @@ private:
                 }
             });
         });
-        timed(profile_.grid, [&] {
-            if (team)
-                grid_.build_shared(centres_, radii_, owner_bounds(), *team);
-            else
-                build_grid();
-        });
+        timed(profile_.grid, [&] { build_grid(); });
         camera_taken_ = true;
     }
 
@@ -528,9 +577,18 @@ private:
     /// film copying them out of the visible points took 17 ns a pixel, 0.6 % of an SPPM run.
     void grid_inputs(std::size_t p, const material* mat, const dvec3& position, const dvec3& normal, const dvec3& wo,
                      double radius) noexcept {
-        radii_[p] = mat ? radius : 0.0;
-        centres_[p] = mat ? position : dvec3(0.0);
-        splat_points_[p] = {normal, wo, mat};
+        std::uint32_t index = splat_point::none;
+        if constexpr (scene_with_materials<Scene>)
+            if (mat) index = std::uint32_t(mat - scene_->materials().data());
+        if (team_inputs_) {
+            team_radii_[p] = mat ? radius : 0.0;
+            team_centres_[p] = mat ? position : dvec3(0.0);
+            team_points_[p] = {normal, wo, mat, index};
+        } else {
+            radii_[p] = mat ? radius : 0.0;
+            centres_[p] = mat ? position : dvec3(0.0);
+            splat_points_[p] = {normal, wo, mat, index};
+        }
     }
 
     /// The hash grid over this iteration's visible points, each with its pixel's radius (rebuilt
@@ -600,7 +658,11 @@ private:
         const std::vector<std::size_t> shares = lights.empty() ? std::vector<std::size_t>{} : physical_flux{}.shares(lights, total);
         std::vector<std::size_t> first(lights.size() + 1, 0); // photon g is light k's g - first[k]
         for (std::size_t k = 0; k < lights.size(); ++k) first[k + 1] = first[k] + shares[k];
-        const sppm_events<Bsdf> policy{bsdf_, &grid_, &splat_points_};
+        // Points another process wrote (the team's) name their material by index.
+        const material* by_index = nullptr;
+        if constexpr (scene_with_materials<Scene>)
+            if (team_inputs_) by_index = scene_->materials().data();
+        const sppm_events<Bsdf> policy{bsdf_, &grid_, team_inputs_ ? team_points_ : splat_points_.data(), by_index};
         const std::size_t size = options_.batch_size, batches = batch_count();
         std::atomic<std::size_t> traced{0};
         std::mutex progress_mutex;
@@ -725,6 +787,12 @@ private:
     std::vector<double> radii_;  // this iteration's: radius_ where a visible point is, else 0
     std::vector<dvec3> centres_; // this iteration's visible points' positions (0 where none)
     std::vector<splat_point> splat_points_; // what the photons' splats read of the visible points
+    // Or, after trace_camera(share, team), the team's regions 3-5 hold the grid's inputs and the
+    // splat points, each owner's pixels written by it (valid until the team's regions grow).
+    bool team_inputs_ = false;
+    dvec3* team_centres_ = nullptr;
+    double* team_radii_ = nullptr;
+    splat_point* team_points_ = nullptr;
     hash_grid grid_;
     std::vector<sppm_split_log> wave_logs_; // photon_pass's logs, their memory kept between iterations
     std::vector<sppm_owner_log> shard_logs_;  // trace_photons' logs, one a batch of a wave, kept the same way

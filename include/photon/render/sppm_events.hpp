@@ -38,11 +38,16 @@ struct visible_point {
 };
 
 /// What a photon's splat reads of a visible point: one cache line (the grid tests the distance on
-/// its own copy of the position and radius).
+/// its own copy of the position and radius). Its material is named twice: by address, for the
+/// process that found it, and by index into the scene's materials, for processes that read the
+/// point where its owner wrote it, in memory they share (their addresses differ).
 struct alignas(64) splat_point {
+    /// `material_index` of a point without a visible point.
+    static constexpr std::uint32_t none = 0xffff'ffffu;
     dvec3 normal{0.0};             ///< the visible point's unit normal (unflipped)
     dvec3 wo{0.0};                 ///< unit, toward the viewer
-    const material* mat = nullptr; ///< its material; nullptr: no visible point
+    const material* mat = nullptr; ///< its material, in the finding process; nullptr: no visible point
+    std::uint32_t material_index = none; ///< its material's index in the scene's materials (`none`: none, or not known)
 };
 
 /// One photon's contribution to one pixel: f Phi (without the pixel's beta) and a count of 1.
@@ -105,8 +110,11 @@ private:
 template <bsdf_policy Bsdf>
 struct sppm_events {
     Bsdf bsdf{};
-    const hash_grid* grid = nullptr;                  ///< over the visible points, with their current radii
-    const std::vector<splat_point>* points = nullptr; ///< one a pixel
+    const hash_grid* grid = nullptr;    ///< over the visible points, with their current radii
+    const splat_point* points = nullptr; ///< one a pixel
+    /// The scene's materials when `points` were written by other processes (each point's material
+    /// is then read by index); nullptr: by address.
+    const material* materials = nullptr;
 
     /// The event: splat (bounce >= 1, diffuse lobe), then scatter by the BSDF or stop.
     template <class Hit, uniform_random_source Rng, record_sink<sppm_splat> Sink>
@@ -117,8 +125,8 @@ struct sppm_events {
         if (!is_finite(x) || !is_finite(e.photon.power())) return event_step::stop(path_end::non_finite);
         if (e.path.bounce >= 1 && bsdf.has_diffuse(e.material)) {
             grid->covering(x, [&](std::uint32_t i) {
-                const splat_point& vp = (*points)[i];
-                const dvec3 f = bsdf.f(*vp.mat, vp.wo, -u, vp.normal);
+                const splat_point& vp = points[i];
+                const dvec3 f = bsdf.f(materials ? materials[vp.material_index] : *vp.mat, vp.wo, -u, vp.normal);
                 if (!(mean(f) > 0.0)) return; // the photon arrived on the other side
                 out.push_back(sppm_splat{i, f * dvec3(e.photon.power())});
             });

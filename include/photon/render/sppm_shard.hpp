@@ -12,9 +12,11 @@
 ///   `sppm_claiming_exchange`, as `ticketed_exchange` over a shared counter does): each process
 ///   then traces batches as it comes free instead of its fixed share, and a process slowed down
 ///   by its machine takes fewer; the merge is in batch order either way, so the bits are the same;
-/// - `iterate_sharded` is two rounds: the camera parts, then the photon parts; every process then
-///   holds the one-process state of the pixels it owns (its camera rows; the bits of `iterate()` on
-///   one process, any thread counts), and the visible points and radii of all;
+/// - `iterate_sharded` is two rounds: the camera parts, then the photon parts (only the photons'
+///   with a `grid_team`: the visible points are then written into memory the processes share);
+///   every process then holds the one-process state of the pixels it owns (its camera rows; the
+///   bits of `iterate()` on one process, any thread counts), and reads the visible points and
+///   radii of all;
 /// - `gather_state` is one round (before an image is written): every process then holds every
 ///   pixel's one-process state;
 /// - `any_stops` is one round of a byte a process: so that all stop after the same iteration
@@ -145,9 +147,9 @@ private:
 
 /// The bytes one process sent in one sharded iteration.
 struct sppm_sent {
-    std::size_t camera = 0;  ///< its rows' visible points and radii
+    std::size_t camera = 0;  ///< its rows' visible points and radii (0 with a team: written into its memory)
     std::size_t photons = 0; ///< its batches' splats, by owner
-    double camera_wait = 0.0;  ///< seconds in the camera round (waiting for the slowest process included)
+    double camera_wait = 0.0;  ///< seconds in the camera round (waiting for the slowest process included; none with a team)
     double photon_wait = 0.0;  ///< seconds in the photon round
     std::size_t traced = 0;    ///< photons it traced (its batches: a fixed share, or those handed out)
 
@@ -163,8 +165,10 @@ struct sppm_sent {
 };
 
 /// One SPPM iteration of `r` shared through `e` (see the file comment); collective. With a
-/// `team` (processes that share memory, team.rank() each one's rank), the processes build the
-/// iteration's hash grid together, once, instead of each its own (`sppm_renderer::take_camera`).
+/// `team` (processes that share memory, team.rank() each one's rank), each process writes its
+/// visible points into the team's memory instead of a camera part, and the processes build the
+/// iteration's hash grid there together, once, instead of each its own
+/// (`sppm_renderer::trace_camera(share, team)`, `take_camera(team)`): one round, the photons'.
 template <class Renderer, class E>
 sppm_sent iterate_sharded(Renderer& r, E& e, grid_team* team = nullptr) {
     static_assert(sppm_exchange<E>, "photon::iterate_sharded: E must satisfy photon::sppm_exchange");
@@ -178,12 +182,11 @@ sppm_sent iterate_sharded(Renderer& r, E& e, grid_team* team = nullptr) {
         wait = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         return parts;
     };
-    {
-        const auto camera = round(r.trace_camera(s), sent.camera, sent.camera_wait);
-        if (team)
-            r.take_camera(camera, *team);
-        else
-            r.take_camera(camera);
+    if (team) { // the visible points written where every process reads them: no camera round
+        r.trace_camera(s, *team);
+        r.take_camera(*team);
+    } else {
+        r.take_camera(round(r.trace_camera(s), sent.camera, sent.camera_wait));
     }
     if constexpr (sppm_claiming_exchange<E>)
         r.take_photons(round(r.trace_photons(s, [&e](std::size_t batches) { return e.claim_batch(batches); }), sent.photons,
