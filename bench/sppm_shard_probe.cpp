@@ -7,7 +7,8 @@
 // - per stage, the two sharded renderers' processor seconds summed against the plain one's over
 //   iterations SKIP..N-1 (the first ones warm the buffers);
 // - the sharded renderers' encoding: the processor time of `trace_camera` and `trace_photons`
-//   outside their stages (the parts written);
+//   outside their stages (the parts written; a photon part is written batch by batch as it is
+//   traced, inside the photon stage, so its figure is only the stage's edges);
 // - with --again, each sharded rank 0 photon stage timed twice (right after rank 1's work, then at
 //   once again on warm caches; the table then counts the first): how much of an iteration's photon
 //   stage is warming its working set.
@@ -147,7 +148,7 @@ int run(int argc, char** argv) {
     row("merge", plain.merge, rank0.merge, rank1.merge);
     row("update", plain.update, rank0.update, rank1.update);
     std::printf("  encoding, outside the stages (the plain renderer has none): camera parts %.3f + %.3f s, photon "
-                "parts %.3f + %.3f s\n",
+                "parts %.3f + %.3f s (written within the photon stage)\n",
                 encode_camera[0], encode_camera[1], encode_photons[0], encode_photons[1]);
     if (again) {
         std::printf("rank 0's photon stage: %.3f s first in its iteration (after rank 1's work), %.3f s at once again "
