@@ -47,8 +47,8 @@ public:
     /// Collective: every process's bytes in rank order, to every process, as views valid until
     /// the next call (under MPI: in memory the ranks share, when they run on one machine).
     [[nodiscard]] virtual std::span<const std::span<const std::byte>> gather_views(std::span<const std::byte> mine) = 0;
-    /// The processes as a `grid_team` when they share memory (SPPM's grid built once, together),
-    /// else null.
+    /// The processes as a `grid_team` when they share memory (SPPM's visible points written where
+    /// all read them, and its grid built once, together), else null.
     [[nodiscard]] virtual grid_team* team() noexcept = 0;
     /// This process's rows of a film `height` high: (first, count).
     [[nodiscard]] virtual std::pair<int, int> rows(int height) const noexcept = 0;

@@ -2,8 +2,9 @@
 // same compiled code as the plain program's) on the ranks of an mpirun (mpi_cluster.hpp).
 // PHOTON_MPI_ROUNDS=messages makes the rounds MPI messages even when the ranks share one machine
 // (unset or `shared`: through shared memory there; process_group.hpp), and PHOTON_MPI_GRID=apart
-// has each rank build SPPM's grid itself even then (unset or `together`: the ranks of one machine
-// build it once, mpi/shared_team.hpp; with messages it is always apart), for comparison: the output
+// has each rank send SPPM's visible points as camera parts and build the grid itself even then
+// (unset or `together`: the ranks of one machine share the visible points and build the grid
+// once, mpi/shared_team.hpp; with messages it is always apart), for comparison: the output
 // is the same.
 #include "cluster.hpp"
 #include "mpi_cluster.hpp"

@@ -16,7 +16,7 @@ namespace photon::examples {
 /// MPI ranks (see the file comment).
 class mpi_cluster final : public cluster {
 public:
-    /// `grid_together`: SPPM's grid built by the ranks together when they share memory (`team`).
+    /// `grid_together`: SPPM's visible points and grid shared by the ranks when they share memory (`team`).
     mpi_cluster(const mpi::environment& env, std::string program,
                 mpi::round_transport transport = mpi::round_transport::automatic, bool grid_together = true)
         : group_(env, transport), program_(std::move(program)), grid_together_(grid_together) {

@@ -31,8 +31,8 @@
 namespace photon::mpi {
 
 /// How `process_group::gather_views` moves its bytes: through memory the ranks share when they
-/// all run on one machine (`automatic`, shared_rounds.hpp; and then `team()` builds SPPM's grid
-/// there too, shared_team.hpp), or always by MPI messages (`messages`: MPI_Allgatherv, what ranks
+/// all run on one machine (`automatic`, shared_rounds.hpp; and then `team()` holds SPPM's visible
+/// points and grid there too, shared_team.hpp), or always by MPI messages (`messages`: MPI_Allgatherv, what ranks
 /// on several machines use anyway, and no team).
 enum class round_transport { automatic, messages };
 

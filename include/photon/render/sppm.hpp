@@ -46,10 +46,11 @@
 /// into its own pixels, in batch order (the parts name their batches), and updates them. So each owner merges its
 /// pixels' splats in the order one process does, whoever traced which batch, and holds their
 /// one-process state; `own_state` / `take_state` (one round, before an image) give every process
-/// every pixel's. Processes that share memory may pass a `grid_team` to `take_camera`
-/// (hash_grid.hpp): they then build the iteration's grid once, together, each over its own pixels,
-/// instead of each the whole grid. The transport (MPI, or threads in a test) is the caller's;
-/// nothing here knows it.
+/// every pixel's. Processes that share memory may call `trace_camera(share, team)` and
+/// `take_camera(team)` with a `grid_team` (hash_grid.hpp) instead: each writes its rows' visible
+/// points into the team's memory, where the others read them (no camera bytes), and they build
+/// the iteration's grid there once, together, each over its own pixels, instead of each the whole
+/// grid. The transport (MPI, or threads in a test) is the caller's; nothing here knows it.
 #include <photon/core/parallel.hpp>
 #include <photon/core/photon.hpp>
 #include <photon/math/ray.hpp>
@@ -180,9 +181,7 @@ public:
     [[nodiscard]] const std::vector<std::byte>& trace_camera(sppm_share share)
         requires scene_with_materials<Scene>
     {
-        if (camera_traced_) throw std::logic_error(twice);
-        team_inputs_ = false;
-        const auto [first, count] = camera_share(share);
+        const auto [first, count] = camera_share(share, nullptr);
         const material* base = scene_->materials().data();
         wire_writer out(std::move(camera_bytes_)); // last iteration's memory
         out.reserve(16 + count * camera_wire_bytes);
@@ -207,15 +206,7 @@ public:
     void trace_camera(sppm_share share, grid_team& team)
         requires scene_with_materials<Scene>
     {
-        if (camera_traced_) throw std::logic_error(twice);
-        if (team.rank() != share.rank || team.ranks() != share.ranks)
-            throw std::logic_error("sppm: a grid team whose ranks are not the shares'");
-        const std::size_t n = radius_.size();
-        team_centres_ = team_array<dvec3>(team, 3, n);
-        team_radii_ = team_array<double>(team, 4, n);
-        team_points_ = team_array<splat_point>(team, 5, n);
-        team_inputs_ = true;
-        (void)camera_share(share);
+        (void)camera_share(share, &team);
     }
 
     /// Sharded step 2: every share's camera bytes, in rank order (they must cover the rows in
@@ -224,7 +215,49 @@ public:
     void take_camera(sppm_parts parts)
         requires scene_with_materials<Scene>
     {
-        take_camera_into(parts);
+        if (!camera_traced_) throw std::logic_error("sppm: take_camera before trace_camera");
+        if (team_inputs_) throw std::logic_error("sppm: take_camera(parts) after trace_camera(share, team): take_camera(team)");
+        timed(profile_.camera, [&] {
+            // The headers first (the parts must tile the film in order), then the parts on the threads:
+            // each writes only its own pixels.
+            std::vector<std::size_t> first(parts.size() + 1, 0);
+            for (std::size_t r = 0; r < parts.size(); ++r) {
+                wire_reader in(parts[r], "camera part " + std::to_string(r));
+                const auto at = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
+                if (at != first[r] || count > points_.size() - first[r]) in.fail("pixels out of order or range");
+                first[r + 1] = first[r] + count;
+            }
+            if (first.back() != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
+            if (parts.size() != share_.ranks) throw std::runtime_error("sppm: a camera part a process expected");
+            const auto& materials = scene_->materials();
+            parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t r = begin; r < end; ++r) {
+                    if (r == share_.rank) continue;
+                    wire_reader in(parts[r], "camera part " + std::to_string(r));
+                    (void)in.get<std::uint64_t>();
+                    (void)in.get<std::uint64_t>();
+                    // The other processes' pixels go straight into the grid's inputs: only their
+                    // owners read their visible points.
+                    for (std::size_t p = first[r]; p < first[r + 1]; ++p) {
+                        const auto m = in.get<std::uint32_t>();
+                        if (m == no_point) {
+                            grid_inputs(p, nullptr, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0);
+                            continue;
+                        }
+                        if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
+                        const std::byte* at = in.view(camera_wire_bytes - sizeof(std::uint32_t)).data(); // one check a pixel
+                        double v[10];
+                        std::memcpy(v, at, sizeof v);
+                        if (!(v[9] > 0.0) || !std::isfinite(v[9])) in.fail("a radius not > 0");
+                        radius_[p] = v[9];
+                        grid_inputs(p, &materials[m], {v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]);
+                    }
+                    in.finish();
+                }
+            });
+        });
+        timed(profile_.grid, [&] { build_grid(); });
+        camera_taken_ = true;
     }
 
     /// Sharded step 2 after `trace_camera(share, team)`, collective: once every process of `team`
@@ -441,11 +474,20 @@ public:
     [[nodiscard]] const sppm_profile& profile() const noexcept { return profile_; }
 
 private:
-    static constexpr const char* twice = "sppm: trace_camera twice in an iteration (its rows' Ld would be added twice)";
-
-    /// The sharded camera pass over `share`'s rows (their grid inputs where `team_inputs_` says);
-    /// returns their first pixel and pixel count.
-    std::pair<std::size_t, std::size_t> camera_share(sppm_share share) {
+    /// The sharded camera pass over `share`'s rows, their grid inputs written into `team`'s
+    /// regions when given, else into this process's arrays; returns their first pixel and pixel
+    /// count.
+    std::pair<std::size_t, std::size_t> camera_share(sppm_share share, grid_team* team) {
+        if (camera_traced_) throw std::logic_error("sppm: trace_camera twice in an iteration (its rows' Ld would be added twice)");
+        if (team && (team->rank() != share.rank || team->ranks() != share.ranks))
+            throw std::logic_error("sppm: a grid team whose ranks are not the shares'");
+        team_inputs_ = team != nullptr;
+        if (team) {
+            const std::size_t n = radius_.size();
+            team_centres_ = team_array<dvec3>(*team, 3, n);
+            team_radii_ = team_array<double>(*team, 4, n);
+            team_points_ = team_array<splat_point>(*team, 5, n);
+        }
         const auto [row0, row1] = share_range(std::size_t(view_.height), share);
         const std::size_t w = std::size_t(view_.width);
         timed(profile_.camera, [&] {
@@ -463,55 +505,6 @@ private:
         std::byte* const at = team.region(k, std::max<std::size_t>(n, 1) * sizeof(T));
         if (reinterpret_cast<std::uintptr_t>(at) % 64 != 0) throw std::logic_error("sppm: a grid team's region not aligned to 64 bytes");
         return reinterpret_cast<T*>(at);
-    }
-
-    /// take_camera(parts)'s work.
-    void take_camera_into(sppm_parts parts)
-        requires scene_with_materials<Scene>
-    {
-        if (!camera_traced_) throw std::logic_error("sppm: take_camera before trace_camera");
-        if (team_inputs_) throw std::logic_error("sppm: take_camera(parts) after trace_camera(share, team): take_camera(team)");
-        timed(profile_.camera, [&] {
-            // The headers first (the parts must tile the film in order), then the parts on the threads:
-            // each writes only its own pixels.
-            std::vector<std::size_t> first(parts.size() + 1, 0);
-            for (std::size_t r = 0; r < parts.size(); ++r) {
-                wire_reader in(parts[r], "camera part " + std::to_string(r));
-                const auto at = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
-                if (at != first[r] || count > points_.size() - first[r]) in.fail("pixels out of order or range");
-                first[r + 1] = first[r] + count;
-            }
-            if (first.back() != points_.size()) throw std::runtime_error("sppm: the camera parts do not cover the film");
-            if (parts.size() != share_.ranks) throw std::runtime_error("sppm: a camera part a process expected");
-            const auto& materials = scene_->materials();
-            parallel_for(parts.size(), shared_.threads, 1, [&](std::size_t begin, std::size_t end) {
-                for (std::size_t r = begin; r < end; ++r) {
-                    if (r == share_.rank) continue;
-                    wire_reader in(parts[r], "camera part " + std::to_string(r));
-                    (void)in.get<std::uint64_t>();
-                    (void)in.get<std::uint64_t>();
-                    // The other processes' pixels go straight into the grid's inputs: only their
-                    // owners read their visible points.
-                    for (std::size_t p = first[r]; p < first[r + 1]; ++p) {
-                        const auto m = in.get<std::uint32_t>();
-                        if (m == no_point) {
-                            grid_inputs(p, nullptr, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0);
-                            continue;
-                        }
-                        if (m >= materials.size()) in.fail("material " + std::to_string(m) + " out of range");
-                        const std::byte* at = in.view(camera_wire_bytes - sizeof(std::uint32_t)).data(); // one check a pixel
-                        double v[10];
-                        std::memcpy(v, at, sizeof v);
-                        if (!(v[9] > 0.0) || !std::isfinite(v[9])) in.fail("a radius not > 0");
-                        radius_[p] = v[9];
-                        grid_inputs(p, &materials[m], {v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]);
-                    }
-                    in.finish();
-                }
-            });
-        });
-        timed(profile_.grid, [&] { build_grid(); });
-        camera_taken_ = true;
     }
 
     template <class F>
@@ -577,18 +570,12 @@ private:
     /// film copying them out of the visible points took 17 ns a pixel, 0.6 % of an SPPM run.
     void grid_inputs(std::size_t p, const material* mat, const dvec3& position, const dvec3& normal, const dvec3& wo,
                      double radius) noexcept {
-        std::uint32_t index = splat_point::none;
+        std::uint32_t index = splat_point::none; // read only where other processes read the point
         if constexpr (scene_with_materials<Scene>)
-            if (mat) index = std::uint32_t(mat - scene_->materials().data());
-        if (team_inputs_) {
-            team_radii_[p] = mat ? radius : 0.0;
-            team_centres_[p] = mat ? position : dvec3(0.0);
-            team_points_[p] = {normal, wo, mat, index};
-        } else {
-            radii_[p] = mat ? radius : 0.0;
-            centres_[p] = mat ? position : dvec3(0.0);
-            splat_points_[p] = {normal, wo, mat, index};
-        }
+            if (mat && team_inputs_) index = std::uint32_t(mat - scene_->materials().data());
+        (team_inputs_ ? team_radii_ : radii_.data())[p] = mat ? radius : 0.0;
+        (team_inputs_ ? team_centres_ : centres_.data())[p] = mat ? position : dvec3(0.0);
+        (team_inputs_ ? team_points_ : splat_points_.data())[p] = {normal, wo, mat, index};
     }
 
     /// The hash grid over this iteration's visible points, each with its pixel's radius (rebuilt
